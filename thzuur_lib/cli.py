@@ -1,0 +1,120 @@
+"""Command line: ``python -m thzuur_lib {params,run} ...``.
+
+Bad input exits with status 2 and a one-line message on stderr.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+import numpy as np
+
+from . import schemes as _schemes
+from .geometry import load_ue_file, user_positions
+from .params import Params
+
+__all__ = ["main", "build_parser"]
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):  # one line, status 2
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+def _parse_sets(items) -> dict:
+    out = {}
+    for item in items or []:
+        if "=" not in item:
+            raise ValueError(f"--set expects name=value, got {item!r}")
+        k, v = item.split("=", 1)
+        out[k.strip()] = v.strip()
+    return out
+
+
+def _params_from(args) -> Params:
+    return Params().with_strings(_parse_sets(args.set))
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = _Parser(prog="python -m thzuur_lib",
+                description="THz untrusted-UAV-relay MSEE model and algorithms "
+                            "(Mamaghani & Hong, IEEE TVT 2022).")
+    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    pp = sub.add_parser("params", help="print every parameter, derived ones included")
+    pp.add_argument("--set", action="append", metavar="NAME=VALUE", help="change a parameter")
+    pp.add_argument("--json", action="store_true", help="print JSON")
+
+    pr = sub.add_parser("run", help="run one scheme and report its MSEE")
+    pr.add_argument("--scheme", required=True,
+                    help="scheme name: " + ", ".join(_schemes.scheme_names()) + " (or 'all')")
+    g = pr.add_mutually_exclusive_group()
+    g.add_argument("--drop", default=None, help="named drop of users (only 'paper')")
+    g.add_argument("--seed", type=int, default=None, help="seed of a random drop (integer >= 0)")
+    g.add_argument("--ue-file", default=None, help='JSON {"ue": [[x, y], ...]} in metres')
+    pr.add_argument("--set", action="append", metavar="NAME=VALUE", help="change a parameter")
+    pr.add_argument("--json", dest="json_out", default=None, metavar="OUT", help="write results to OUT")
+    pr.add_argument("--no-progress", action="store_true", help="no progress bar")
+    return p
+
+
+def _cmd_params(args) -> int:
+    params = _params_from(args)
+    d = params.to_dict(derived=True)
+    if args.json:
+        print(json.dumps(d, indent=2))
+    else:
+        for k, v in d.items():
+            unit = Params.UNITS.get(k, "")
+            tag = "  (derived)" if k in Params.DERIVED else ""
+            print(f"{k:>14} = {v!r} {unit}{tag}")
+    return 0
+
+
+def _print_result(res) -> None:
+    m = res.metrics
+    print(f"scheme {res.scheme}: MSEE = {m.msee:.4f} Mbit/J, MASR = {m.masr:.4f} bps/Hz, "
+          f"AFPC = {m.afpc:.2f} W, wall {res.wall_s:.2f} s, "
+          f"{len(res.msee_history) - 1} iteration(s)")
+    print("  ASR per user (bps/Hz): " + ", ".join(f"{a:.4f}" for a in m.asr))
+    print("  " + str(res.report).replace("\n", "\n  "))
+
+
+def _cmd_run(args) -> int:
+    params = _params_from(args)
+    if args.drop is not None and args.drop != "paper":
+        raise ValueError(f"unknown drop {args.drop!r}; the only named drop is 'paper'")
+    if args.ue_file is not None:
+        ue = user_positions(params, coords=load_ue_file(args.ue_file))
+    else:
+        ue = user_positions(params, drop="paper", seed=args.seed)
+    names = _schemes.scheme_names() if args.scheme == "all" else [args.scheme]
+    for n in names:
+        if n not in _schemes.SCHEMES:
+            raise ValueError(f"unknown scheme {n!r}; choose one of "
+                             f"{', '.join(_schemes.scheme_names())} or 'all'")
+    results = []
+    for n in names:
+        res = _schemes.run_scheme(n, params, ue, progress=not args.no_progress)
+        _print_result(res)
+        results.append(res)
+    if args.json_out:
+        payload = results[0].to_json() if len(results) == 1 else {
+            "schemes": {r.scheme: r.to_json() for r in results}}
+        with open(args.json_out, "w") as fh:
+            json.dump(payload, fh, indent=1)
+        print(f"wrote {args.json_out}")
+    return 0 if all(r.report.feasible for r in results) else 1
+
+
+def main(argv=None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        if args.command == "params":
+            return _cmd_params(args)
+        return _cmd_run(args)
+    except ValueError as exc:  # includes NoCyclicPathError
+        print(f"{parser.prog}: error: {exc}", file=sys.stderr)
+        return 2

@@ -1,0 +1,345 @@
+"""System parameters of the THz untrusted-UAV-relay model (the paper's Table 1).
+
+One frozen dataclass, :class:`Params`, holds every row of Table 1 of
+Mamaghani and Hong (2022) with its unit.  Derived constants (``P0``, ``Pi``,
+``nu0``, ``N0``, ``N``, ``beta0``) are properties computed from the physical
+inputs, never typed in.
+
+Two choices deserve a word:
+
+* ``beta0``.  The text defines the reference gain as ``(c / 4 pi f)^2``,
+  which is about -90.5 dB at f = 0.8 THz, but Table 1 prints -71 dB, and the
+  paper's figures (MSEE of tens of Mbit/J) only come out with the table's
+  value.  The default is therefore ``beta0_mode="table"`` (-71 dB);
+  ``beta0_mode="formula"`` derives it from ``f``.
+* ``A``.  Table 1 gives the rotor disk area as 0.503 m^2 (pi r^2 = 0.5027 m^2
+  rounded).  The printed ``P0 = 79.856 W`` and ``Pi = 88.63 W`` follow from
+  the rounded value, so ``A`` is an input that defaults to 0.503 m^2; set
+  ``A=0.50265`` (or any value) to change it.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+from typing import Any, Mapping
+
+__all__ = ["Params", "C13_MODES", "BETA0_MODES", "SPEED_OF_LIGHT"]
+
+SPEED_OF_LIGHT = 299_792_458.0  # m/s
+C13_MODES = ("per-slot", "physical")
+BETA0_MODES = ("table", "formula")
+
+
+def _db_to_lin(db: float) -> float:
+    return 10.0 ** (db / 10.0)
+
+
+@dataclass(frozen=True)
+class Params:
+    """Every row of the paper's Table 1, with units.
+
+    Parameters
+    ----------
+    sigma2_dbm_hz : float
+        Noise power spectral density sigma^2 at UAV and BS, dBm/Hz (-196).
+    f_hz : float
+        Carrier frequency f, Hz (0.8e12).
+    B_hz : float
+        Bandwidth B, Hz (10e9).
+    beta0_db : float
+        Reference channel power gain at 1 m, dB, used when
+        ``beta0_mode == "table"`` (-71).
+    beta0_mode : {"table", "formula"}
+        ``"table"`` uses ``beta0_db``; ``"formula"`` uses ``(c / 4 pi f)^2``.
+    a_f : float
+        Molecular absorption coefficient, 1/m (0.005).
+    pk_ave, pk_max : float
+        Users' average and peak transmit power, W (0.1, 0.4).
+    pu_ave, pu_max : float
+        Relay's average and peak relaying power, W (0.4, 1.6).
+    pb_ave, pb_max : float
+        BS's average and peak jamming power, W (0.5, 2.0).
+    H : float
+        Flight altitude, m (10).
+    q_I : tuple of float
+        Start and end point of the flight, m ((25, 0)).
+    q_b : tuple of float
+        BS position, m ((0, 0)).
+    R1, R2 : float
+        Inner and outer radius of the users' annulus, m (20, 30).  ``R2`` is
+        also the radius of the permitted flying region (C14).
+    K : int
+        Number of users (5).
+    P_lim : float
+        Average flight power budget, W (200).
+    v_max : float
+        Maximum speed, m/s (20).
+    a_max : float
+        Maximum acceleration, m/s^2 (5).  See ``c13_mode``.
+    Omega : float
+        Blade angular velocity, rad/s (300).
+    r_rotor : float
+        Rotor radius, m (0.4).
+    rho : float
+        Air density, kg/m^3 (1.225).
+    s : float
+        Rotor solidity, dimensionless (0.05).
+    A : float
+        Rotor disk area, m^2 (0.503 as printed; pi r^2 = 0.5027).
+    d0 : float
+        Fuselage drag ratio, dimensionless (0.6).
+    delta : float
+        Profile drag coefficient, dimensionless (0.012).
+    k_i : float
+        Incremental correction factor of induced power, dimensionless (0.1).
+    W : float
+        UAV weight, N (20).
+    T : float
+        Mission time, s (10).
+    dt : float
+        Slot length delta_t, s (0.1).  ``T`` must be a multiple of ``dt``.
+    eps1 : float
+        Tolerance of the outer block-coordinate loop (1e-3).
+    eps2 : float
+        Tolerance of Dinkelbach's method (1e-4).
+    c13_mode : {"per-slot", "physical"}
+        ``"per-slot"`` (default) reads C13 as printed,
+        ``||v[n+1] - v[n]|| <= a_max`` (m/s per slot); ``"physical"`` uses
+        ``a_max * dt``.
+
+    Examples
+    --------
+    >>> p = Params()
+    >>> round(p.P0, 3), round(p.Pi, 2), round(p.nu0, 2), p.N
+    (79.856, 88.63, 4.03, 100)
+    >>> Params().replace(T=7).N
+    70
+    """
+
+    sigma2_dbm_hz: float = -196.0
+    f_hz: float = 0.8e12
+    B_hz: float = 10e9
+    beta0_db: float = -71.0
+    beta0_mode: str = "table"
+    a_f: float = 0.005
+    pk_ave: float = 0.1
+    pk_max: float = 0.4
+    pu_ave: float = 0.4
+    pu_max: float = 1.6
+    pb_ave: float = 0.5
+    pb_max: float = 2.0
+    H: float = 10.0
+    q_I: tuple = (25.0, 0.0)
+    q_b: tuple = (0.0, 0.0)
+    R1: float = 20.0
+    R2: float = 30.0
+    K: int = 5
+    P_lim: float = 200.0
+    v_max: float = 20.0
+    a_max: float = 5.0
+    Omega: float = 300.0
+    r_rotor: float = 0.4
+    rho: float = 1.225
+    s: float = 0.05
+    A: float = 0.503
+    d0: float = 0.6
+    delta: float = 0.012
+    k_i: float = 0.1
+    W: float = 20.0
+    T: float = 10.0
+    dt: float = 0.1
+    eps1: float = 1e-3
+    eps2: float = 1e-4
+    c13_mode: str = "per-slot"
+
+    # ------------------------------------------------------------------ checks
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "q_I", tuple(float(x) for x in self.q_I))
+        object.__setattr__(self, "q_b", tuple(float(x) for x in self.q_b))
+        if len(self.q_I) != 2 or len(self.q_b) != 2:
+            raise ValueError("q_I and q_b must be 2-D points [x, y] in m")
+        positive = [
+            "f_hz", "B_hz", "pk_ave", "pk_max", "pu_ave", "pu_max", "pb_ave",
+            "pb_max", "H", "R2", "P_lim", "v_max", "a_max", "Omega",
+            "r_rotor", "rho", "s", "A", "d0", "delta", "W", "T", "dt", "eps1",
+            "eps2",
+        ]
+        for name in positive:
+            val = getattr(self, name)
+            if not (isinstance(val, (int, float)) and math.isfinite(val) and val > 0):
+                raise ValueError(f"{name} must be a finite number > 0, got {val!r}")
+        for name in ("a_f", "k_i", "R1"):
+            val = getattr(self, name)
+            if not (math.isfinite(val) and val >= 0):
+                raise ValueError(f"{name} must be a finite number >= 0, got {val!r}")
+        for ave, peak in (("pk_ave", "pk_max"), ("pu_ave", "pu_max"), ("pb_ave", "pb_max")):
+            if getattr(self, peak) < getattr(self, ave):
+                raise ValueError(
+                    f"{peak} must be >= {ave} (peak below average): "
+                    f"{peak}={getattr(self, peak)!r} W, {ave}={getattr(self, ave)!r} W"
+                )
+        if self.R1 >= self.R2:
+            raise ValueError(f"R1 must be < R2 (annulus), got R1={self.R1!r} m, R2={self.R2!r} m")
+        if not (isinstance(self.K, int) and not isinstance(self.K, bool)) or self.K < 1:
+            raise ValueError(f"K must be an integer >= 1, got {self.K!r}")
+        ratio = self.T / self.dt
+        if abs(ratio - round(ratio)) > 1e-9 * max(1.0, ratio) or round(ratio) < 2:
+            raise ValueError(
+                f"T must be a multiple of dt with T/dt >= 2 slots, got T={self.T!r} s, dt={self.dt!r} s"
+            )
+        if self.beta0_mode not in BETA0_MODES:
+            raise ValueError(f"beta0_mode must be one of {BETA0_MODES}, got {self.beta0_mode!r}")
+        if self.c13_mode not in C13_MODES:
+            raise ValueError(f"c13_mode must be one of {C13_MODES}, got {self.c13_mode!r}")
+        dist_I = math.dist(self.q_I, self.q_b)
+        if dist_I > self.R2:
+            raise ValueError(
+                f"q_I must lie in the permitted region ||q_I - q_b|| <= R2 = {self.R2} m, "
+                f"got q_I={list(self.q_I)} at {dist_I:.3f} m from the BS"
+            )
+        if dist_I <= 0:
+            raise ValueError("q_I must differ from q_b (a cyclic path needs R_u = ||q_I - q_b|| > 0)")
+
+    # ----------------------------------------------------------------- derived
+    @property
+    def N(self) -> int:
+        """Number of slots N = T / delta_t."""
+        return int(round(self.T / self.dt))
+
+    @property
+    def beta0(self) -> float:
+        """Reference channel power gain at 1 m (linear).
+
+        Table 1's -71 dB by default; ``(c / 4 pi f)^2`` when
+        ``beta0_mode == "formula"`` (-90.5 dB at 0.8 THz).
+        """
+        if self.beta0_mode == "formula":
+            return self.beta0_formula
+        return _db_to_lin(self.beta0_db)
+
+    @property
+    def beta0_formula(self) -> float:
+        """(c / 4 pi f)^2, the free-space reference gain at 1 m (linear)."""
+        return (SPEED_OF_LIGHT / (4.0 * math.pi * self.f_hz)) ** 2
+
+    @property
+    def sigma2_w_hz(self) -> float:
+        """Noise spectral density in W/Hz."""
+        return _db_to_lin(self.sigma2_dbm_hz) * 1e-3
+
+    @property
+    def N0(self) -> float:
+        """Noise power N0 = sigma^2 B, W."""
+        return self.sigma2_w_hz * self.B_hz
+
+    @property
+    def P0(self) -> float:
+        """Blade-profile power in hover, P0 = (delta/8) rho s A Omega^3 r^3, W."""
+        return self.delta / 8.0 * self.rho * self.s * self.A * self.Omega ** 3 * self.r_rotor ** 3
+
+    @property
+    def nu0(self) -> float:
+        """Mean rotor induced velocity in hover, nu0 = sqrt(W / (2 rho A)), m/s."""
+        return math.sqrt(self.W / (2.0 * self.rho * self.A))
+
+    @property
+    def Pi(self) -> float:
+        """Induced power in hover, Pi = (1 + k_i) W sqrt(W / (2 rho A)), W."""
+        return (1.0 + self.k_i) * self.W * self.nu0
+
+    @property
+    def U_tip(self) -> float:
+        """Blade tip speed Omega r, m/s."""
+        return self.Omega * self.r_rotor
+
+    @property
+    def P_hover(self) -> float:
+        """Flight power at zero speed, P0 + Pi, W."""
+        return self.P0 + self.Pi
+
+    @property
+    def R_u(self) -> float:
+        """Radius of the initial circle, ||q_I - q_b||, m."""
+        return math.dist(self.q_I, self.q_b)
+
+    @property
+    def dv_max(self) -> float:
+        """Bound on ||v[n+1] - v[n]|| used for C13, m/s (per the ``c13_mode``)."""
+        return self.a_max if self.c13_mode == "per-slot" else self.a_max * self.dt
+
+    # ---------------------------------------------------------------- helpers
+    DERIVED = ("N", "beta0", "beta0_formula", "sigma2_w_hz", "N0", "P0", "nu0", "Pi",
+               "U_tip", "P_hover", "R_u", "dv_max")
+
+    UNITS = {
+        "sigma2_dbm_hz": "dBm/Hz", "f_hz": "Hz", "B_hz": "Hz", "beta0_db": "dB",
+        "beta0_mode": "", "a_f": "1/m", "pk_ave": "W", "pk_max": "W", "pu_ave": "W",
+        "pu_max": "W", "pb_ave": "W", "pb_max": "W", "H": "m", "q_I": "m", "q_b": "m",
+        "R1": "m", "R2": "m", "K": "", "P_lim": "W", "v_max": "m/s", "a_max": "m/s^2",
+        "Omega": "rad/s", "r_rotor": "m", "rho": "kg/m^3", "s": "", "A": "m^2", "d0": "",
+        "delta": "", "k_i": "", "W": "N", "T": "s", "dt": "s", "eps1": "", "eps2": "",
+        "c13_mode": "", "N": "slots", "beta0": "linear", "beta0_formula": "linear",
+        "sigma2_w_hz": "W/Hz", "N0": "W", "P0": "W", "nu0": "m/s", "Pi": "W",
+        "U_tip": "m/s", "P_hover": "W", "R_u": "m", "dv_max": "m/s per slot",
+    }
+
+    def replace(self, **changes: Any) -> "Params":
+        """A copy with some fields changed; unknown names raise ``ValueError``."""
+        names = {f.name for f in dataclasses.fields(self)}
+        unknown = sorted(set(changes) - names)
+        if unknown:
+            raise ValueError(
+                f"unknown parameter name(s) {unknown}; valid names: {sorted(names)}"
+            )
+        return dataclasses.replace(self, **changes)
+
+    def with_strings(self, assignments: Mapping[str, str]) -> "Params":
+        """A copy with fields set from strings (``{"T": "7", "q_I": "25,0"}``)."""
+        names = {f.name: f for f in dataclasses.fields(self)}
+        changes: dict[str, Any] = {}
+        for key, text in assignments.items():
+            if key not in names:
+                raise ValueError(
+                    f"unknown parameter name {key!r}; valid names: {sorted(names)}"
+                )
+            current = getattr(self, key)
+            try:
+                if isinstance(current, tuple):
+                    parts = [float(x) for x in str(text).replace("[", "").replace("]", "").split(",")]
+                    changes[key] = tuple(parts)
+                elif isinstance(current, str):
+                    changes[key] = str(text)
+                elif isinstance(current, int) and not isinstance(current, bool):
+                    val = float(text)
+                    if val != int(val):
+                        raise ValueError
+                    changes[key] = int(val)
+                else:
+                    changes[key] = float(text)
+            except ValueError:
+                raise ValueError(
+                    f"cannot read {key}={text!r}: expected {type(current).__name__}"
+                    + (" like '25,0'" if isinstance(current, tuple) else "")
+                ) from None
+        return self.replace(**changes)
+
+    def to_dict(self, derived: bool = True) -> dict:
+        """All fields (and derived constants) as a JSON-ready dict."""
+        out = {f.name: (list(getattr(self, f.name)) if isinstance(getattr(self, f.name), tuple)
+                        else getattr(self, f.name)) for f in dataclasses.fields(self)}
+        if derived:
+            for name in self.DERIVED:
+                out[name] = getattr(self, name)
+        return out
+
+    def with_network_power(self, p_ave: float) -> "Params":
+        """The paper's Fig. 9 split of an average network power p_ave (W).
+
+        p_k^ave = 0.1 p_ave, p_b^ave = 0.5 p_ave, p_u^ave = 0.4 p_ave, and
+        each peak is 4 times its average, as in Table 1.
+        """
+        if not p_ave > 0:
+            raise ValueError(f"p_ave must be > 0 W, got {p_ave!r}")
+        return self.replace(pk_ave=0.1 * p_ave, pk_max=0.4 * p_ave, pb_ave=0.5 * p_ave,
+                            pb_max=2.0 * p_ave, pu_ave=0.4 * p_ave, pu_max=1.6 * p_ave)

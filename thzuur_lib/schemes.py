@@ -1,0 +1,113 @@
+"""Named schemes and their run records.
+
+A scheme is a function ``(params, ue, progress) -> RunResult``.  The
+registry maps the names that the command line accepts (``initial``, and the
+optimisation schemes that later modules register) to these functions.
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from typing import Callable
+
+import numpy as np
+
+from .constraints import FeasibilityReport, check_constraints
+from .design import Design
+from .initial import initial_design
+from .metrics import Metrics, evaluate
+from .params import Params
+
+__all__ = ["RunResult", "SCHEMES", "register_scheme", "run_scheme", "scheme_names"]
+
+
+@dataclass
+class RunResult:
+    """What one run of a scheme returns.
+
+    Attributes
+    ----------
+    scheme : str
+    design : Design
+        The returned (binary, feasible) design.
+    metrics : Metrics
+        Exact figures of ``design``.
+    report : FeasibilityReport
+        C1 to C14 for ``design``.
+    msee_history : list of float, Mbit/J
+        The starting design's MSEE first, then one entry per iteration.
+    records : list of dict
+        Per-iteration details (block, solver status, times, ...).
+    wall_s : float
+        Wall time of the run, s.
+    params : Params
+    ue : (K, 2) array, m
+    """
+
+    scheme: str
+    design: Design
+    metrics: Metrics
+    report: FeasibilityReport
+    msee_history: list
+    records: list = field(default_factory=list)
+    wall_s: float = 0.0
+    params: Params | None = None
+    ue: np.ndarray | None = None
+
+    def to_json(self) -> dict:
+        out = {
+            "scheme": self.scheme,
+            **self.metrics.to_dict(),
+            "feasible": self.report.feasible,
+            "c13_mode": self.report.c13_mode,
+            "violations": self.report.to_dict(),
+            "msee_history": [float(x) for x in self.msee_history],
+            "records": self.records,
+            "wall_s": self.wall_s,
+            "params": self.params.to_dict() if self.params is not None else None,
+            "ue": None if self.ue is None else np.asarray(self.ue).tolist(),
+            "design": self.design.to_dict(),
+            "design_meta": {k: v for k, v in self.design.meta.items()
+                            if isinstance(v, (int, float, str, bool))},
+        }
+        return out
+
+
+SCHEMES: dict[str, Callable[..., RunResult]] = {}
+
+
+def register_scheme(name: str):
+    """Decorator: make ``fn(params, ue, progress=False) -> RunResult`` a named scheme."""
+    def deco(fn):
+        SCHEMES[name] = fn
+        return fn
+    return deco
+
+
+def scheme_names() -> list:
+    return list(SCHEMES)
+
+
+def finish(scheme: str, design: Design, params: Params, ue: np.ndarray, history: list,
+           records: list, t0: float) -> RunResult:
+    """Build a RunResult with exact metrics and the feasibility report."""
+    return RunResult(scheme=scheme, design=design, metrics=evaluate(design, params, ue),
+                     report=check_constraints(design, params), msee_history=list(history),
+                     records=records, wall_s=time.perf_counter() - t0, params=params,
+                     ue=np.asarray(ue))
+
+
+@register_scheme("initial")
+def run_initial(params: Params, ue: np.ndarray, progress: bool = False) -> RunResult:
+    """The initial feasible design of Section IV (no optimisation)."""
+    t0 = time.perf_counter()
+    d = initial_design(params)
+    m = evaluate(d, params, ue)
+    return finish("initial", d, params, ue, [m.msee], [], t0)
+
+
+def run_scheme(name: str, params: Params, ue: np.ndarray, progress: bool = False) -> RunResult:
+    """Run the scheme called ``name``; ``ValueError`` for an unknown name."""
+    if name not in SCHEMES:
+        raise ValueError(f"unknown scheme {name!r}; choose one of {', '.join(SCHEMES)}")
+    return SCHEMES[name](params, ue, progress=progress)
