@@ -36,6 +36,7 @@ __all__ = [
     "initial_schedule", "initial_design", "velocities_from_path",
 ]
 
+from . import cli  # noqa: E402,F401
 from .schemes import RunResult, SCHEMES, register_scheme, run_scheme, scheme_names  # noqa: E402
 
 __all__ += ["RunResult", "SCHEMES", "register_scheme", "run_scheme", "scheme_names"]

@@ -111,3 +111,30 @@ def run_scheme(name: str, params: Params, ue: np.ndarray, progress: bool = False
     if name not in SCHEMES:
         raise ValueError(f"unknown scheme {name!r}; choose one of {', '.join(SCHEMES)}")
     return SCHEMES[name](params, ue, progress=progress)
+
+
+# ----------------------------------------------------------------- optimisers
+def _bcd_scheme(name: str, blocks, mode: str, objective: str = "msee"):
+    def run(params: Params, ue: np.ndarray, progress: bool = False, n_jobs: int = 1,
+            start: Design | None = None, **options) -> RunResult:
+        from .bcd import run_max_improvement, run_sequential
+        t0 = time.perf_counter()
+        d0 = initial_design(params) if start is None else start
+        if mode == "seq":
+            d, hist, recs = run_sequential(d0, params, ue, blocks, objective=objective,
+                                           progress=progress, desc=name, **options)
+        else:
+            d, hist, recs = run_max_improvement(d0, params, ue, blocks, objective=objective,
+                                                n_jobs=n_jobs, progress=progress, desc=name,
+                                                **options)
+        return finish(name, d, params, ue, hist, recs, t0)
+    run.__name__ = "run_" + name.replace("-", "_")
+    run.__doc__ = f"{name}: {mode} block-coordinate ascent of the {objective} over blocks {list(blocks)}."
+    return register_scheme(name)(run)
+
+
+run_msee_fpow = _bcd_scheme("msee-fpow", ["p4"], "seq")
+run_msee_ftrj = _bcd_scheme("msee-ftrj", ["p1", "p2", "p3"], "mi")
+run_msee_seq = _bcd_scheme("msee-seq", ["p1", "p2", "p3", "p4"], "seq")
+run_msee_mi = _bcd_scheme("msee-mi", ["p1", "p2", "p3", "p4"], "mi")
+run_masr_seq = _bcd_scheme("masr-seq", ["p1", "p2", "p3", "p4"], "seq", objective="masr")

@@ -1,0 +1,58 @@
+title: "THz meets untrusted UAV relaying: a teaching book"
+author: The thzuur_lib developers
+copyright: "2026"
+logo: ""
+only_build_toc_files: true
+exclude_patterns: [_build, "**.ipynb_checkpoints", README.md, .github, benchmarks, tests, "*.egg-info"]
+
+execute:
+  execute_notebooks: cache
+  timeout: 1800
+  allow_errors: false
+  exclude_patterns: []
+
+parse:
+  myst_enable_extensions:
+    - amsmath
+    - dollarmath
+    - colon_fence
+    - deflist
+    - substitution
+    - html_image
+
+bibtex_bibfiles:
+  - book/references.bib
+
+repository:
+  url: https://github.com/thzuur/thzuur-book
+  path_to_book: ""
+  branch: main
+
+launch_buttons:
+  notebook_interface: jupyterlab
+  binderhub_url: https://mybinder.org
+  colab_url: https://colab.research.google.com
+
+html:
+  use_download_button: true
+  use_repository_button: false
+  use_issues_button: false
+
+sphinx:
+  extra_extensions:
+    - sphinx_proof
+    - sphinx_exercise
+  config:
+    nb_execution_raise_on_error: true
+    nb_execution_show_tb: true
+    bibtex_reference_style: author_year
+    suppress_warnings: ["mystnb.unknown_mime_type"]
+    mathjax3_config:
+      tex:
+        macros:
+          q: "\\mathbf{q}"
+          v: "\\mathbf{v}"
+          R: "\\mathbb{R}"
+          MSEE: "\\mathrm{MSEE}"
+          SEE: "\\mathrm{SEE}"
+          ASR: "\\mathrm{ASR}"

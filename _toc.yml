@@ -1,0 +1,22 @@
+format: jb-book
+root: book/intro
+parts:
+  - caption: The model
+    chapters:
+      - file: book/system_model
+      - file: book/propulsion
+      - file: book/msee_problem
+  - caption: The mathematics
+    chapters:
+      - file: book/bounds
+      - file: book/errata
+  - caption: The four blocks
+    chapters:
+      - file: book/p1_schedule
+      - file: book/p2_relay
+      - file: book/p3_jamming
+      - file: book/p4_trajectory
+      - file: book/single_block_benchmarks
+  - caption: Back matter
+    chapters:
+      - file: book/references

@@ -1,0 +1,137 @@
+"""Block-coordinate drivers: sequential (Algorithm 2) and maximum improvement (Algorithm 3).
+
+Both drivers share the acceptance rule of :func:`thzuur_lib.blocks.apply_block`
+(exact objective, feasibility C1 to C14, never a loss), so the objective
+history never falls.
+
+* :func:`run_sequential` (MSEE-Seq, MASR-Seq): the blocks in turn; one
+  *iteration* is one block step, as the counter ``l`` of Algorithm 2 counts
+  them.  The loop stops when a whole pass over the blocks raises the
+  objective by a fraction below ``eps1``.
+* :func:`run_max_improvement` (MSEE-MI, MSEE-FTrj): every block is solved from
+  the same point (in parallel processes with joblib when ``n_jobs > 1``) and
+  the one with the largest exact gain is kept; one iteration is one such
+  round.  The loop stops when the best fractional gain is below ``eps1``.
+"""
+from __future__ import annotations
+
+import time
+from typing import Sequence
+
+import numpy as np
+from tqdm.auto import tqdm
+
+from .blocks import apply_block, objective_value
+from .design import Design
+from .metrics import evaluate
+from .params import Params
+
+__all__ = ["run_sequential", "run_max_improvement", "iteration_record"]
+
+
+def _blocks():
+    from .subproblems import BLOCKS
+    return BLOCKS
+
+
+def iteration_record(it: int, block: str, design: Design, params: Params, ue, t0: float,
+                     steps: list) -> dict:
+    m = evaluate(design, params, ue)
+    return {"iteration": it, "block": block, "msee": m.msee, "masr": m.masr, "afpc": m.afpc,
+            "elapsed_s": time.perf_counter() - t0, "steps": steps}
+
+
+def _bar(progress: bool, total: int, desc: str):
+    return tqdm(total=total, desc=desc, disable=not progress, leave=False, unit="it")
+
+
+def run_sequential(design: Design, params: Params, ue: np.ndarray, blocks: Sequence[str],
+                   objective: str = "msee", eps1: float | None = None, max_passes: int = 30,
+                   progress: bool = False, desc: str = "seq", block_options: dict | None = None):
+    """Algorithm 2 over ``blocks`` from ``design``.
+
+    Returns
+    -------
+    design : Design
+        Final design (feasible, binary).
+    history : list of float
+        Exact MSEE (Mbit/J) of the start, then after each block step.
+    records : list of dict
+        One per block step: block, verdict, solver status and times, MSEE,
+        MASR, AFPC.
+    """
+    eps1 = params.eps1 if eps1 is None else eps1
+    fns = _blocks()
+    opts = block_options or {}
+    t0 = time.perf_counter()
+    cur = objective_value(design, params, ue, objective)
+    history = [evaluate(design, params, ue).msee]
+    records = []
+    it = 0
+    with _bar(progress, max_passes * len(blocks), desc) as bar:
+        for _ in range(max_passes):
+            start = cur
+            for b in blocks:
+                design, rec = apply_block(b, fns[b], design, params, ue, objective=objective,
+                                          current_value=cur, **opts.get(b, {}))
+                cur = rec["after"]
+                it += 1
+                records.append(iteration_record(it, b, design, params, ue, t0, [rec]))
+                history.append(records[-1]["msee"])
+                bar.update(1)
+                bar.set_postfix({"msee": f"{history[-1]:.3f}", "block": b})
+            if start <= 0 or (cur - start) / abs(start) < eps1:
+                break
+    return design, history, records
+
+
+def _solve_one(b, design, params, ue, objective, cur, options):
+    return apply_block(b, _blocks()[b], design, params, ue, objective=objective,
+                       current_value=cur, **options)
+
+
+def run_max_improvement(design: Design, params: Params, ue: np.ndarray, blocks: Sequence[str],
+                        objective: str = "msee", eps1: float | None = None, max_iter: int = 40,
+                        n_jobs: int = 1, progress: bool = False, desc: str = "mi",
+                        block_options: dict | None = None):
+    """Algorithm 3 over ``blocks`` from ``design``; ``n_jobs`` processes per round.
+
+    Returns ``(design, history, records)`` as :func:`run_sequential`; each
+    record's ``steps`` holds the outcome of every block of that round.
+    """
+    eps1 = params.eps1 if eps1 is None else eps1
+    opts = block_options or {}
+    t0 = time.perf_counter()
+    cur = objective_value(design, params, ue, objective)
+    history = [evaluate(design, params, ue).msee]
+    records = []
+    parallel = None
+    if n_jobs != 1 and len(blocks) > 1:
+        from joblib import Parallel
+        parallel = Parallel(n_jobs=n_jobs, backend="loky")
+    with _bar(progress, max_iter, desc) as bar:
+        for it in range(1, max_iter + 1):
+            if parallel is not None:
+                from joblib import delayed
+                outs = parallel(delayed(_solve_one)(b, design, params, ue, objective, cur,
+                                                    opts.get(b, {})) for b in blocks)
+            else:
+                outs = [_solve_one(b, design, params, ue, objective, cur, opts.get(b, {}))
+                        for b in blocks]
+            steps = [rec for _, rec in outs]
+            best = int(np.argmax([rec["after"] for rec in steps]))
+            new_design, best_rec = outs[best]
+            gain = best_rec["after"] - cur
+            if best_rec["accepted"] and gain > 0:
+                design, cur = new_design, best_rec["after"]
+                chosen = blocks[best]
+            else:
+                chosen = "none"
+            records.append(iteration_record(it, chosen, design, params, ue, t0, steps))
+            history.append(records[-1]["msee"])
+            bar.update(1)
+            bar.set_postfix({"msee": f"{history[-1]:.3f}", "block": chosen})
+            old = cur - gain
+            if chosen == "none" or old <= 0 or gain / abs(old) < eps1:
+                break
+    return design, history, records

@@ -1,0 +1,189 @@
+"""Drawing and table helpers for the book's chapters.
+
+Nothing here computes a model quantity: every function takes numbers that
+the rest of the library has produced and only draws them (matplotlib) or
+lays them out as an HTML table.  matplotlib is imported lazily so that the
+library itself does not depend on it.
+"""
+from __future__ import annotations
+
+import html
+from typing import Sequence
+
+import numpy as np
+
+from .constraints import FeasibilityReport
+from .metrics import Metrics
+from .params import Params
+
+__all__ = ["plot_geometry", "plot_per_user", "constraint_table_html", "metrics_table_html"]
+
+
+def plot_geometry(ax, params: Params, ue: np.ndarray, q: np.ndarray | None = None, *,
+                  q_label: str = "trajectory", show_region: bool = True,
+                  annotate: bool = True, arrow: bool = True):
+    """Draw the top view of the scenario: BS, users, annulus, region and path.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        Axes to draw on.
+    params : Params
+        Supplies ``q_b``, ``q_I``, ``R1`` and ``R2`` (m).
+    ue : (K, 2) array
+        User positions, m.
+    q : (N, 2) array, optional
+        A UAV trajectory, m; drawn as a line with slot markers.
+    q_label : str
+        Legend entry of the trajectory.
+    show_region : bool
+        Shade the users' annulus ``R1 <= r <= R2`` and draw the permitted
+        flying region ``r <= R2`` (C14).
+    annotate : bool
+        Label the users ``UE1 .. UEK``.
+    arrow : bool
+        Mark the direction of flight with an arrow at the start of ``q``.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The same axes, with equal aspect and a legend.
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import matplotlib.pyplot as plt
+    >>> import thzuur_lib as tl
+    >>> p = tl.Params()
+    >>> fig, ax = plt.subplots()
+    >>> _ = plot_geometry(ax, p, tl.paper_drop(p), tl.circle_path(p))
+    """
+    from matplotlib.patches import Circle, Wedge
+
+    qb = np.asarray(params.q_b, dtype=float)
+    qI = np.asarray(params.q_I, dtype=float)
+    ue = np.asarray(ue, dtype=float)
+    if show_region:
+        ax.add_patch(Wedge(qb, params.R2, 0, 360, width=params.R2 - params.R1,
+                           facecolor="tab:green", alpha=0.12, edgecolor="none",
+                           label=f"users' annulus $R_1 \\leq r \\leq R_2$"))
+        ax.add_patch(Circle(qb, params.R2, fill=False, ls="--", color="tab:gray",
+                            label="permitted region $r \\leq R_2$ (C14)"))
+        ax.add_patch(Circle(qb, params.R1, fill=False, ls=":", color="tab:green", lw=0.8))
+    if q is not None:
+        q = np.asarray(q, dtype=float)
+        ax.plot(q[:, 0], q[:, 1], "-", color="tab:blue", lw=1.5, label=q_label)
+        ax.plot(q[:, 0], q[:, 1], ".", color="tab:blue", ms=2.5)
+        if arrow and len(q) > 3:
+            ax.annotate("", xy=q[3], xytext=q[0],
+                        arrowprops=dict(arrowstyle="->", color="tab:blue", lw=1.5))
+    ax.plot(*qb, "ks", ms=8, label="BS $q_b$")
+    ax.plot(ue[:, 0], ue[:, 1], "o", color="tab:red", ms=7, label="users")
+    ax.plot(*qI, "*", color="tab:orange", ms=14, mec="k", label="start/end $q_I$")
+    if annotate:
+        for k, (x, y) in enumerate(ue, start=1):
+            r = np.hypot(x - qb[0], y - qb[1]) or 1.0
+            off = 3.5 * np.array([x - qb[0], y - qb[1]]) / r
+            ax.annotate(f"UE{k}", (x, y), xytext=(x + off[0], y + off[1]),
+                        ha="center", va="center", fontsize=10, color="tab:red")
+    lim = params.R2 + 6.0
+    ax.set_xlim(qb[0] - lim, qb[0] + lim)
+    ax.set_ylim(qb[1] - lim, qb[1] + lim)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=8, framealpha=0.9)
+    return ax
+
+
+def plot_per_user(ax, t: np.ndarray, values: np.ndarray, *, zeta: np.ndarray | None = None,
+                  ylabel: str = "", style: str = "-", label_fmt: str = "UE{k}",
+                  legend: bool = True):
+    """Draw one curve per user against time, optionally shading served slots.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+    t : (N,) array
+        Slot times, s.
+    values : (N, K) array
+        Quantity per slot and user (any unit; say it in ``ylabel``).
+    zeta : (N, K) array, optional
+        Schedule; where ``zeta[n, k] == 1`` the curve of user k is drawn thick.
+    ylabel : str
+    style : str
+        matplotlib line style of the thin curves.
+    label_fmt : str
+        Legend label, formatted with ``k`` (1-based).
+    legend : bool
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+    """
+    values = np.asarray(values, dtype=float)
+    colors = [f"C{k % 10}" for k in range(values.shape[1])]
+    for k in range(values.shape[1]):
+        ax.plot(t, values[:, k], style, color=colors[k], lw=1.0,
+                label=label_fmt.format(k=k + 1))
+        if zeta is not None:
+            served = np.where(np.asarray(zeta)[:, k] > 0.5, values[:, k], np.nan)
+            ax.plot(t, served, "-", color=colors[k], lw=3.5, alpha=0.8)
+    ax.set_xlabel("time t (s)")
+    ax.set_ylabel(ylabel)
+    ax.grid(alpha=0.3)
+    if legend:
+        ax.legend(fontsize=8, ncol=min(values.shape[1], 5))
+    return ax
+
+
+def _table(header: Sequence[str], rows: Sequence[Sequence[str]]) -> str:
+    head = "".join(f"<th>{html.escape(h)}</th>" for h in header)
+    body = "".join("<tr>" + "".join(f"<td>{c}</td>" for c in row) + "</tr>" for row in rows)
+    return f"<table><thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>"
+
+
+def constraint_table_html(report: FeasibilityReport) -> str:
+    """An HTML table of a :class:`FeasibilityReport` (one row per constraint).
+
+    Parameters
+    ----------
+    report : FeasibilityReport
+        Output of :func:`thzuur_lib.check_constraints`.
+
+    Returns
+    -------
+    str
+        HTML; show it with ``IPython.display.HTML``.
+    """
+    rows = []
+    for name, r in report.results.items():
+        rows.append([name, html.escape(r.description), "yes" if r.holds else "<b>NO</b>",
+                     f"{r.violation:.3g}", html.escape(r.unit)])
+    return _table(["constraint", "meaning", "holds", "largest violation", "unit"], rows)
+
+
+def metrics_table_html(metrics: Metrics, bandwidth_hz: float) -> str:
+    """An HTML table of per-user ASR (bps/Hz and Mbit/s) and SEE (Mbit/J).
+
+    Parameters
+    ----------
+    metrics : Metrics
+        Output of :func:`thzuur_lib.evaluate`.
+    bandwidth_hz : float
+        Bandwidth B, Hz, to express the ASR in Mbit/s.
+
+    Returns
+    -------
+    str
+        HTML; the worst user's row is in bold.
+    """
+    worst = int(np.argmin(metrics.see))
+    rows = []
+    for k, (a, s) in enumerate(zip(metrics.asr, metrics.see)):
+        cells = [f"UE{k + 1}", f"{a:.4f}", f"{a * bandwidth_hz / 1e6:.1f}", f"{s:.2f}"]
+        if k == worst:
+            cells = [f"<b>{c}</b>" for c in cells]
+        rows.append(cells)
+    return _table(["user", "ASR (bps/Hz)", "ASR (Mbit/s)", "SEE (Mbit/J)"], rows)

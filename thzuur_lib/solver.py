@@ -1,0 +1,94 @@
+"""Solving a cvxpy model with Clarabel, and what to do when that fails.
+
+:func:`solve_problem` tries, in order (the documented fallback chain):
+
+1. Clarabel with its default settings;
+2. Clarabel with more iterations, static regularisation raised and looser
+   tolerances (``max_iter=400, static_regularization_constant=1e-7,
+   tol_gap_abs=tol_gap_rel=tol_feas=1e-7``), which often rescues
+   ``optimal_inaccurate`` or numerical-error exits on badly scaled
+   exponential-cone models;
+3. SCS (installed with cvxpy), a first-order conic solver.
+
+The first attempt that ends ``optimal`` (or ``optimal_inaccurate`` when no
+later attempt is better) is returned.  The caller must still treat the
+answer as a proposal: evaluate the exact objective and the constraints.
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import cvxpy as cp
+
+__all__ = ["SolveInfo", "solve_problem", "ATTEMPTS"]
+
+ATTEMPTS = (
+    ("clarabel", cp.CLARABEL, {}),
+    ("clarabel-robust", cp.CLARABEL, {"max_iter": 400, "static_regularization_constant": 1e-7,
+                                       "tol_gap_abs": 1e-7, "tol_gap_rel": 1e-7, "tol_feas": 1e-7}),
+    ("scs", cp.SCS, {"max_iters": 20000, "eps_abs": 1e-7, "eps_rel": 1e-7}),
+)
+
+
+@dataclass
+class SolveInfo:
+    """Outcome of :func:`solve_problem`.
+
+    Attributes
+    ----------
+    status : str
+        cvxpy status of the kept attempt, or ``"failed"``.
+    attempt : str
+        Name of the kept attempt (``"clarabel"``, ``"clarabel-robust"``, ``"scs"``).
+    solver_s : float
+        Time spent inside the solver(s), s (sum over attempts).
+    wall_s : float
+        Wall time including cvxpy's compilation, s.
+    log : list of str
+        One line per attempt.
+    """
+
+    status: str = "failed"
+    attempt: str = ""
+    solver_s: float = 0.0
+    wall_s: float = 0.0
+    log: list = field(default_factory=list)
+
+    @property
+    def ok(self) -> bool:
+        return self.status in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE)
+
+
+def solve_problem(prob: cp.Problem, attempts=ATTEMPTS) -> SolveInfo:
+    """Solve ``prob`` through the fallback chain; never raises ``SolverError``."""
+    info = SolveInfo()
+    t0 = time.perf_counter()
+    for name, solver, opts in attempts:
+        if solver not in cp.installed_solvers():
+            info.log.append(f"{name}: not installed")
+            continue
+        try:
+            prob.solve(solver=solver, **opts)
+            status = prob.status
+        except (cp.error.SolverError, ArithmeticError, ValueError) as exc:
+            status = f"error: {type(exc).__name__}: {str(exc)[:120]}"
+        stats = getattr(prob, "solver_stats", None)
+        if stats is not None and stats.solve_time is not None:
+            info.solver_s += float(stats.solve_time)
+        info.log.append(f"{name}: {status}")
+        if status == cp.OPTIMAL:
+            info.status, info.attempt = status, name
+            break
+        if status == cp.OPTIMAL_INACCURATE and info.status == "failed":
+            info.status, info.attempt = status, name
+            # keep trying for an accurate answer, but remember the variables
+            info._values = {v.id: v.value for v in prob.variables()}  # type: ignore[attr-defined]
+    else:
+        # no attempt was optimal: restore the inaccurate one if there was one
+        vals = getattr(info, "_values", None)
+        if vals is not None:
+            for v in prob.variables():
+                v.value = vals.get(v.id)
+    info.wall_s = time.perf_counter() - t0
+    return info

@@ -1,0 +1,481 @@
+"""Block (P1): joint user scheduling and user transmit power (Section III-A).
+
+The block keeps the relay power ``p_u``, the jamming power ``p_b`` and the
+trajectory fixed and improves the schedule ``zeta`` and the user powers
+``p_k``.  Because the flight power is fixed, both objectives ("msee" and
+"masr") reduce to ``max min_k ASR_k``.
+
+Steps (the paper's (P1) -> (P1.1) -> (P1.2)):
+
+1. **Relaxation.**  ``zeta_k[n] in {0, 1}`` becomes a time share
+   ``zt_k[n] in [0, 1]`` and ``pt_k[n] = p_k[n] zt_k[n]`` (W) replaces the
+   power.  Term I of (P1) becomes :func:`~thzuur_lib.bounds.z1`
+   ``Z1(zt, pt; C_n, D_kn)`` and Term II :func:`~thzuur_lib.bounds.z2`
+   ``Z2(zt, pt; B_kn)``, both jointly concave (Lemma 1), with
+
+   ``B_kn = g_ku / (p_b g_bu + 1)``, ``C_n = g_bu p_u``,
+   ``D_kn = (g_bu (p_u + p_b) + 1) / g_ku``.
+
+   In bps/Hz, ``ASR_k = (1 / (2 N ln 2)) sum_n [Z1 - Z2]`` (the ``(.)^+``
+   dropped, which only makes the model conservative).
+2. **SCA on the concave-minus-concave constraint (P1.1).**  Term II is
+   replaced by its tangent plane :func:`~thzuur_lib.bounds.f1_ub` at
+   ``(zt0, pt0)`` (Lemma 1 with the corrected constant), a global upper bound,
+   so the convex constraint is a restriction of the true one.  Term I is
+   kept exactly in its DCP form :func:`~thzuur_lib.bounds.z1_cvx`.
+3. **Penalty SCA (P1.2).**  The binary constraint
+   ``sum (zt - zt^2) <= 0`` is linearised at ``zt0`` (an upper bound, since
+   ``zt^2`` is convex): ``eta >= sum[(1 - 2 zt0) zt + zt0^2]``, and the
+   objective becomes ``t - mu eta / N``.  The ``1 / N`` makes ``mu`` a
+   per-slot price commensurate with ``t`` (an average over ``N`` slots, in
+   bps/Hz); ``mu`` grows by ``mu_factor`` each outer round until
+   ``max min(zt, 1 - zt) < bin_tol``.
+4. **Recovery.**  ``p_k = pt / zt`` (0 where ``zt`` is ~0) and the binary
+   schedule by rounding to the nearest integer, ``zeta = floor(zt + 0.5)``
+   (:func:`round_schedule`; the paper's Notation calls its bracket a
+   ceiling, errata item 7: we round to nearest), then
+   :func:`repair_schedule` makes the binary design satisfy C1 to C4.
+
+Every iterate is rounded, repaired and evaluated exactly
+(:func:`~thzuur_lib.metrics.evaluate`, :func:`~thzuur_lib.constraints.check_constraints`);
+the best exact-feasible binary design is returned, so the proposal is never
+worse than the start.
+
+The model is built once with ``cp.Parameter`` for the expansion point (the
+affine coefficients of ``f1_ub`` and of the linearised penalty) and for
+``mu``; it is DPP, so cvxpy compiles it once per block call.
+"""
+from __future__ import annotations
+
+import time
+
+import cvxpy as cp
+import numpy as np
+
+from .. import bounds
+from .. import solver as _solver
+from ..blocks import BlockProposal
+from ..channel import normalised_gain_bs, normalised_gain_users
+from ..constraints import check_constraints
+from ..design import Design
+from ..metrics import evaluate
+from ..params import Params
+from ..power import flight_power
+
+__all__ = ["solve_p1", "build_p1_model", "p1_coefficients", "round_schedule",
+           "repair_schedule", "recover_power", "P1Model", "ZT_FLOOR"]
+
+#: Floor on the expansion point zt0 in f1_ub (its gradient is 0/0 at zt0 = 0).
+ZT_FLOOR = 1e-6
+
+
+# ---------------------------------------------------------------- coefficients
+def p1_coefficients(design: Design, params: Params, ue: np.ndarray) -> dict:
+    """The constants of (P1): ``B_kn``, ``C_n``, ``D_kn`` (all ``(N, K)``).
+
+    Parameters
+    ----------
+    design : Design
+        Supplies ``p_u``, ``p_b`` (W) and ``q`` (m), fixed in this block.
+    params : Params
+    ue : (K, 2) array, m
+
+    Returns
+    -------
+    dict
+        ``B`` (1/W) ``= g_ku / (p_b g_bu + 1)``; ``C`` (dimensionless,
+        broadcast to ``(N, K)``) ``= g_bu p_u``; ``D`` (W)
+        ``= (g_bu (p_u + p_b) + 1) / g_ku``; ``scale = 1 / (2 N ln 2)``
+        (nats summed over slots -> average bps/Hz); ``pf_mean`` (W), the
+        fixed average flight power.
+    """
+    g_ku = normalised_gain_users(design.q, ue, params)          # (N, K) 1/W
+    g_bu = normalised_gain_bs(design.q, params)[:, None]        # (N, 1) 1/W
+    pu = design.pu[:, None]
+    pb = design.pb[:, None]
+    N, K = g_ku.shape
+    B = g_ku / (pb * g_bu + 1.0)
+    C = np.broadcast_to(g_bu * pu, (N, K)).copy()
+    D = (g_bu * (pu + pb) + 1.0) / g_ku
+    return {"B": B, "C": C, "D": D, "scale": 1.0 / (2.0 * N * np.log(2.0)),
+            "pf_mean": float(np.mean(flight_power(design.v, params)))}
+
+
+def _f1_ub_affine(zt0: np.ndarray, pt0: np.ndarray, c: np.ndarray):
+    """Affine coefficients of :func:`bounds.f1_ub` at ``(zt0, pt0)``.
+
+    ``f1_ub(x, y) = a0 + gx x + gy y``; since f1_ub is affine, the three
+    coefficients are read off the library function itself (at the origin
+    and the two unit points), so there is one source of truth.  ``zt0`` is
+    floored at :data:`ZT_FLOOR` (the tangent at any interior point is still
+    a global upper bound of Z2, by concavity).
+    """
+    x0 = np.maximum(np.asarray(zt0, dtype=float), ZT_FLOOR)
+    y0 = np.maximum(np.asarray(pt0, dtype=float), 0.0)
+    zero = np.zeros_like(x0)
+    one = np.ones_like(x0)
+    a0 = bounds.f1_ub(zero, zero, x0, y0, c)
+    gx = bounds.f1_ub(one, zero, x0, y0, c) - a0
+    gy = bounds.f1_ub(zero, one, x0, y0, c) - a0
+    return a0, gx, gy
+
+
+# ----------------------------------------------------------------------- model
+class P1Model:
+    """The DPP model of (P1.2), compiled once and re-solved at new points.
+
+    Attributes
+    ----------
+    problem : cvxpy.Problem
+    zt, pt : cvxpy.Variable, shape (N, K)
+        Relaxed schedule and ``p_k zt`` (W).
+    t : cvxpy.Variable
+        min_k ASR_k of the model, bps/Hz.
+    eta : cvxpy.Variable
+        Slack of the linearised binary constraint (nonnegative).
+    mu : cvxpy.Parameter
+        Penalty price (per slot, bps/Hz).
+    """
+
+    def __init__(self, coef: dict, params: Params):
+        B, C, D, scale = coef["B"], coef["C"], coef["D"], coef["scale"]
+        N, K = B.shape
+        self.N, self.K, self.coef = N, K, coef
+        zt = cp.Variable((N, K), nonneg=True, name="zt")
+        pt = cp.Variable((N, K), nonneg=True, name="pt")
+        t = cp.Variable(name="t")
+        eta = cp.Variable(nonneg=True, name="eta")
+        self.a0 = cp.Parameter((N, K), name="f1_a0")
+        self.gx = cp.Parameter((N, K), name="f1_gx")
+        self.gy = cp.Parameter((N, K), nonneg=True, name="f1_gy")
+        self.w = cp.Parameter((N, K), name="pen_w")          # 1 - 2 zt0
+        self.c0 = cp.Parameter(nonneg=True, name="pen_c0")   # sum zt0^2
+        self.mu = cp.Parameter(nonneg=True, name="mu")
+        term1 = bounds.z1_cvx(zt, pt, C, D)                   # Term I, concave (Lemma 1)
+        term2_ub = self.a0 + cp.multiply(self.gx, zt) + cp.multiply(self.gy, pt)  # f1_ub
+        asr = scale * cp.sum(term1 - term2_ub, axis=0)        # (K,) bps/Hz
+        cons = [
+            asr >= t,                                           # (cvx_p11), all k
+            cp.sum(pt) / N <= params.pk_ave,                    # (19b): C3
+            pt <= params.pk_max * zt,                           # C4 with pt = p_k zt
+            cp.sum(zt, axis=1) <= 1.0,                          # C2
+            zt <= 1.0,                                          # (19e)
+            cp.sum(cp.multiply(self.w, zt)) + self.c0 <= eta,   # (P11_binary_cvx_modified)
+        ]
+        self.problem = cp.Problem(cp.Maximize(t - self.mu * eta / N), cons)
+        self.zt, self.pt, self.t, self.eta = zt, pt, t, eta
+        self.asr = asr
+
+    def set_point(self, zt0: np.ndarray, pt0: np.ndarray, mu: float) -> None:
+        """Set the expansion point ``(zt0, pt0)`` and the penalty ``mu``."""
+        a0, gx, gy = _f1_ub_affine(zt0, pt0, self.coef["B"])
+        self.a0.value, self.gx.value, self.gy.value = a0, gx, np.maximum(gy, 0.0)
+        z = np.clip(np.asarray(zt0, dtype=float), 0.0, 1.0)
+        self.w.value = 1.0 - 2.0 * z
+        self.c0.value = float(np.sum(z ** 2))
+        self.mu.value = float(mu)
+
+    @property
+    def variables(self) -> dict:
+        return {"zt": self.zt, "pt": self.pt, "t": self.t, "eta": self.eta}
+
+
+def build_p1_model(design: Design, params: Params, ue: np.ndarray, mu: float = 0.0,
+                   zt0: np.ndarray | None = None, pt0: np.ndarray | None = None):
+    """Build the (P1.2) model at an expansion point.
+
+    Parameters
+    ----------
+    design : Design
+        Current design; ``p_u``, ``p_b``, ``q`` fix the constants and, unless
+        given, ``zt0 = zeta`` and ``pt0 = p_k zeta`` (W) are the expansion point.
+    params : Params
+    ue : (K, 2) array, m
+    mu : float
+        Penalty price (bps/Hz per slot).
+    zt0, pt0 : (N, K) arrays, optional
+
+    Returns
+    -------
+    problem : cvxpy.Problem
+        DCP and DPP.
+    variables : dict
+        ``zt``, ``pt`` (N, K), ``t``, ``eta``; plus ``"model"``, the
+        :class:`P1Model` (its parameters can be reset with ``set_point``).
+    """
+    coef = p1_coefficients(design, params, ue)
+    model = P1Model(coef, params)
+    z0 = design.zeta if zt0 is None else zt0
+    p0 = design.pk * design.zeta if pt0 is None else pt0
+    model.set_point(z0, p0, mu)
+    return model.problem, {**model.variables, "model": model}
+
+
+# ------------------------------------------------------------ round and repair
+def round_schedule(zt: np.ndarray) -> np.ndarray:
+    """Round a relaxed schedule to the nearest integer, ``floor(zt + 0.5)``.
+
+    ``zt`` is clipped to ``[0, 1]`` first.  Ties at 0.5 round up, so a slot
+    with two users at 0.5 gets two ones; :func:`repair_schedule` fixes that.
+    (The paper writes the bracket of its Notation as a ceiling, errata
+    item 7; with ``+ 0.5`` only the floor means "round to nearest".)
+
+    Parameters
+    ----------
+    zt : (N, K) array
+
+    Returns
+    -------
+    (N, K) array of 0.0 / 1.0
+    """
+    z = np.clip(np.asarray(zt, dtype=float), 0.0, 1.0)
+    return np.floor(z + 0.5)
+
+
+def recover_power(zt: np.ndarray, pt: np.ndarray, eps: float = 1e-9) -> np.ndarray:
+    """``p_k = pt / zt`` (W), 0 where ``zt <= eps``."""
+    zt = np.asarray(zt, dtype=float)
+    pt = np.asarray(pt, dtype=float)
+    out = np.zeros_like(pt)
+    m = zt > eps
+    out[m] = pt[m] / zt[m]
+    return out
+
+
+def repair_schedule(zeta: np.ndarray, zt: np.ndarray, pk: np.ndarray,
+                    params: Params) -> tuple[np.ndarray, np.ndarray, dict]:
+    """Make a rounded schedule and its powers satisfy C1 to C4.
+
+    Steps, in order:
+
+    1. **C1.** ``zeta`` is forced to {0, 1} (values >= 0.5 become 1).
+    2. **C2.** In a slot with more than one 1 (possible only through ties at
+       0.5), keep the user with the largest relaxed ``zt`` (the first such
+       user on exact ties) and set the others to 0.
+    3. **Power off where unscheduled.** ``p_k = 0`` where ``zeta = 0``.
+    4. **C4.** Clip ``p_k`` to ``[0, p_k^max]``.
+    5. **C3.** If ``(1/N) sum_n sum_k zeta p_k > p_k^ave`` (rounding a share
+       of 0.6 up to 1 raises the energy the user spends), scale all
+       ``p_k`` down by ``p_k^ave / average`` (a hair below, so the checker's
+       tolerance is not needed).
+
+    Parameters
+    ----------
+    zeta : (N, K) array
+        Rounded schedule (from :func:`round_schedule`).
+    zt : (N, K) array
+        Relaxed schedule, used to break C2 ties.
+    pk : (N, K) array, W
+        Recovered powers ``pt / zt``.
+    params : Params
+
+    Returns
+    -------
+    zeta : (N, K) array
+    pk : (N, K) array, W
+    info : dict
+        ``c2_slots`` (slots where users were dropped), ``powered_off``
+        (entries with ``p_k > 0`` set to 0), ``clipped`` (entries clipped to
+        ``[0, p_k^max]``), ``c3_scale`` (factor applied to all powers, 1.0
+        when C3 held), ``slots_changed`` (slots whose schedule or powers the
+        repair changed).
+    """
+    z = (np.asarray(zeta, dtype=float) >= 0.5).astype(float)
+    zt = np.asarray(zt, dtype=float)
+    p = np.array(pk, dtype=float, copy=True)
+    p0 = p.copy()
+    z_in = z.copy()
+    N = z.shape[0]
+    # C2: at most one user per slot
+    many = np.where(z.sum(axis=1) > 1)[0]
+    for n in many:  # only tie slots, typically none
+        cand = np.where(z[n] > 0)[0]
+        keep = cand[np.argmax(zt[n, cand])]
+        z[n] = 0.0
+        z[n, keep] = 1.0
+    # powers off where unscheduled
+    off = (z == 0) & (p != 0)
+    p[z == 0] = 0.0
+    # C4
+    clipped = (p < 0) | (p > params.pk_max)
+    p = np.clip(p, 0.0, params.pk_max)
+    # C3
+    ave = float(np.mean(np.sum(z * p, axis=1)))
+    scale = 1.0
+    if ave > params.pk_ave:
+        scale = params.pk_ave / ave * (1.0 - 1e-12)
+        p = p * scale
+    changed = np.any((z != z_in) | ~np.isclose(p, p0, rtol=1e-12, atol=0.0), axis=1)
+    info = {"c2_slots": int(len(many)), "powered_off": int(off.sum()),
+            "clipped": int(clipped.sum()), "c3_scale": float(scale),
+            "slots_changed": int(changed.sum()), "slots": int(N)}
+    return z, p, info
+
+
+def _binary_from_relaxed(design: Design, zt: np.ndarray, pt: np.ndarray, params: Params):
+    """Round and repair a relaxed iterate; returns (design, repair info)."""
+    pk = recover_power(zt, pt)
+    zeta = round_schedule(zt)
+    rounded = int(np.sum(np.abs(zeta - np.clip(zt, 0, 1)) > 1e-6))
+    zeta, pk, rep = repair_schedule(zeta, zt, pk, params)
+    rep["rounded_entries"] = rounded
+    return design.with_(zeta=zeta, pk=pk), rep
+
+
+def _feasible(design: Design, params: Params, objective: str) -> bool:
+    rep = check_constraints(design, params)
+    failed = rep.failed()
+    if objective == "masr":
+        failed = [c for c in failed if c != "C9"]
+    return not failed
+
+
+def _value(m, objective: str) -> float:
+    return m.msee if objective == "msee" else m.masr
+
+
+# ----------------------------------------------------------------------- solve
+def solve_p1(design: Design, params: Params, ue: np.ndarray, objective: str = "msee",
+             *, tol: float = 1e-4, max_inner: int = 8, max_outer: int = 8,
+             max_iter: int = 30, mu0: float = 0.01, mu_factor: float = 3.0,
+             bin_tol: float = 1e-3, **options) -> BlockProposal:
+    """Block (P1): penalty SCA over (zt, pt), then round and repair.
+
+    Parameters
+    ----------
+    design : Design
+        Current feasible design; the SCA starts at ``zt0 = zeta``,
+        ``pt0 = p_k zeta``.
+    params : Params
+    ue : (K, 2) array, m
+    objective : {"msee", "masr"}
+        Both give ``max min_k ASR_k`` here (flight power fixed); only the
+        reporting unit of ``model_value`` differs (Mbit/J or bps/Hz).
+    tol : float
+        Inner SCA stop: fractional increase of ``t - mu eta / N`` below ``tol``.
+    max_inner, max_outer, max_iter : int
+        Inner SCA rounds per penalty value, penalty rounds, and total solves.
+    mu0, mu_factor : float
+        First penalty price (bps/Hz per slot) and its growth per outer round.
+    bin_tol : float
+        The relaxed schedule counts as binary when ``max min(zt, 1 - zt) < bin_tol``.
+
+    Returns
+    -------
+    BlockProposal
+        ``design`` is the best exact-feasible binary design seen (the input
+        when no iterate improves); ``info`` holds ``relaxed_msee`` (exact
+        MSEE of the last relaxed iterate with fractional ``zeta``), the
+        per-iteration traces (``mu``, ``eta``, ``t``, ``max_frac``,
+        ``exact`` values of the rounded designs), the repair counts of the
+        returned design, timings and the solver attempts.
+    """
+    if objective not in ("msee", "masr"):
+        raise ValueError(f"objective must be 'msee' or 'masr', got {objective!r}")
+    if options:
+        raise TypeError(f"unknown option(s) for solve_p1: {sorted(options)}")
+    t_start = time.perf_counter()
+    m0 = evaluate(design, params, ue)
+    start_value = _value(m0, objective)
+    best = {"design": design, "value": start_value, "iter": 0, "model_t": None,
+            "repair": None}
+    t_build = time.perf_counter()
+    coef = p1_coefficients(design, params, ue)
+    model = P1Model(coef, params)
+    build_s = time.perf_counter() - t_build
+    to_unit = ((lambda t: params.B_hz * t / coef["pf_mean"] / 1e6) if objective == "msee"
+               else (lambda t: t))
+
+    zt0 = np.array(design.zeta, dtype=float)
+    pt0 = np.array(design.pk * design.zeta, dtype=float)
+    mu = float(mu0)
+    trace = {"mu": [], "eta": [], "t": [], "max_frac": [], "exact": [], "relaxed_exact": [],
+             "attempts": [], "solver_s": [], "wall_s": [], "outer": []}
+    solver_s = 0.0
+    status = "not run"
+    last = None
+    it = 0
+    stop = "max_outer"
+    binary_reached = False
+    for outer in range(max_outer):
+        prev_obj = None
+        for inner in range(max_inner):
+            if it >= max_iter:
+                break
+            model.set_point(zt0, pt0, mu)
+            try:
+                sinfo = _solver.solve_problem(model.problem)
+            except Exception as exc:  # cvxpy errors must not crash the block
+                status = f"exception: {type(exc).__name__}: {str(exc)[:120]}"
+                stop = "solver_failure"
+                break
+            it += 1
+            solver_s += sinfo.solver_s
+            status = sinfo.status
+            trace["attempts"].append(sinfo.attempt)
+            trace["solver_s"].append(sinfo.solver_s)
+            trace["wall_s"].append(sinfo.wall_s)
+            if not sinfo.ok or model.zt.value is None:
+                stop = "solver_failure"
+                break
+            zt = np.clip(model.zt.value, 0.0, 1.0)
+            pt = np.clip(model.pt.value, 0.0, None)
+            t_val = float(model.t.value)
+            eta = float(model.eta.value)
+            obj = t_val - mu * eta / model.N
+            max_frac = float(np.max(np.minimum(zt, 1.0 - zt)))
+            relaxed = design.with_(zeta=zt, pk=recover_power(zt, pt))
+            relaxed_val = _value(evaluate(relaxed, params, ue), objective)
+            cand, rep = _binary_from_relaxed(design, zt, pt, params)
+            val = _value(evaluate(cand, params, ue), objective)
+            trace["mu"].append(mu)
+            trace["eta"].append(eta)
+            trace["t"].append(t_val)
+            trace["max_frac"].append(max_frac)
+            trace["exact"].append(val)
+            trace["relaxed_exact"].append(relaxed_val)
+            trace["outer"].append(outer)
+            last = {"zt": zt, "pt": pt, "t": t_val, "relaxed": relaxed_val, "repair": rep}
+            if np.isfinite(val) and val > best["value"] and _feasible(cand, params, objective):
+                best.update(design=cand, value=val, iter=it, model_t=t_val, repair=rep)
+            zt0, pt0 = zt, pt
+            if prev_obj is not None and abs(obj - prev_obj) <= tol * max(abs(prev_obj), 1e-12):
+                break
+            prev_obj = obj
+        if stop == "solver_failure" or it >= max_iter:
+            if stop != "solver_failure":
+                stop = "max_iter"
+            break
+        if last is not None and np.max(np.minimum(last["zt"], 1 - last["zt"])) < bin_tol:
+            binary_reached = True
+            stop = "binary"
+            break
+        mu *= mu_factor
+
+    wall = time.perf_counter() - t_start
+    model_t = best["model_t"] if best["model_t"] is not None else (last["t"] if last else None)
+    improved = best["design"] is not design
+    info = {
+        "start_value": start_value, "best_value": best["value"], "improved": bool(improved),
+        "best_iter": best["iter"], "iterations": it, "stop": stop,
+        "binary_reached": binary_reached,
+        "relaxed_msee" if objective == "msee" else "relaxed_masr":
+            (last["relaxed"] if last else None),
+        "relaxed_value": (last["relaxed"] if last else None),
+        "model_t_final": (last["t"] if last else None),
+        "model_t_best": best["model_t"],
+        "mu_trace": trace["mu"], "eta_trace": trace["eta"], "t_trace": trace["t"],
+        "max_frac_trace": trace["max_frac"], "exact_trace": trace["exact"],
+        "relaxed_exact_trace": trace["relaxed_exact"], "outer_trace": trace["outer"],
+        "attempts": trace["attempts"], "solver_s_trace": trace["solver_s"],
+        "solve_wall_trace": trace["wall_s"], "build_s": build_s,
+        "is_dpp": bool(model.problem.is_dpp()),
+        "repair": (best["repair"] if improved else (last["repair"] if last else None)),
+    }
+    rep = info["repair"] or {}
+    info.update({f"repair_{k}": v for k, v in rep.items()})
+    if not improved:
+        status = f"{status} (no improvement, input design returned)"
+    return BlockProposal(design=best["design"], status=status, solve_s=wall, solver_s=solver_s,
+                         model_value=(to_unit(model_t) if model_t is not None else None),
+                         info=info)
