@@ -3,7 +3,7 @@ author: The thzuur_lib developers
 copyright: "2026"
 logo: ""
 only_build_toc_files: true
-exclude_patterns: [_build, "**.ipynb_checkpoints", README.md, .github, benchmarks, tests, "*.egg-info"]
+exclude_patterns: [_build, _build_student, "**.ipynb_checkpoints", "**/README.md", README.md, .github, .pytest_cache, .hypothesis, .cache, benchmarks, tests, "*.egg-info", venv, .venv]
 
 execute:
   execute_notebooks: cache
@@ -47,6 +47,9 @@ sphinx:
     nb_execution_show_tb: true
     bibtex_reference_style: author_year
     suppress_warnings: ["mystnb.unknown_mime_type"]
+    # offline MathJax 3 (npm mathjax@3.2.2, see book/_static/mathjax/README.md)
+    html_static_path: [book/_static]
+    mathjax_path: mathjax/tex-chtml.js
     mathjax3_config:
       tex:
         macros:

@@ -17,6 +17,14 @@ parts:
       - file: book/p3_jamming
       - file: book/p4_trajectory
       - file: book/single_block_benchmarks
+  - caption: Algorithms and results
+    chapters:
+      - file: book/algorithms
+      - file: book/results
+  - caption: Explore and practise
+    chapters:
+      - file: book/explore
+      - file: book/exercises
   - caption: Back matter
     chapters:
       - file: book/references

@@ -131,6 +131,17 @@ def test_z1_z2_concave_hessian(x, y, a, b):
         assert ev.max() <= tol
 
 
+@SET
+@given(pos_fd, pos_fd, pos, pos)
+def test_appendix_a_hessians_swapped_labels(x, y, a, b):
+    """App. A: the printed H1 (with c) is the Hessian of Z2, H2 (with a, b) that of Z1."""
+    for Hp, f in ((B.z1_hessian(x, y, a, b), lambda p: B.z1(p[0], p[1], a, b)),
+                  (B.z2_hessian(x, y, a), lambda p: B.z2(p[0], p[1], a))):
+        Hn = B.numeric_hessian(f, [x, y], h=1e-4)
+        scale = 1.0 + np.max(np.abs(Hp)) + abs(float(f([x, y]))) / min(x, y) ** 2
+        assert np.all(np.abs(Hn - Hp) <= 1e-5 * scale)
+
+
 # ---------------------------------------------------------------- Lemma 2
 def f2_consts(a, c, d, t):
     """Constants with a d >= b c: b = t a d / c, t in [0, 1]."""

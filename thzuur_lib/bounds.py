@@ -39,7 +39,7 @@ except ImportError:  # pragma: no cover
 from .params import Params
 
 __all__ = [
-    "z1", "z1_cvx", "z2", "z2_cvx", "z2_grad", "f1_ub", "f1_ub_printed",
+    "z1", "z1_cvx", "z1_hessian", "z2", "z2_cvx", "z2_grad", "z2_hessian", "f1_ub", "f1_ub_printed",
     "f2", "f2_cvx", "f2_tangent", "f2_grad", "f3", "jam",
     "f41", "f41_lb", "f42", "f42_cvx", "f42_lb", "f43", "f43_lb", "f43_grad",
     "f44", "f44_cvx", "f44_lb",
@@ -153,6 +153,28 @@ def z2_grad(x, y, c):
     """Gradient of Z2 (Lemma 1): ``(ln(1 + c y/x) - c y/(x + c y), c x/(x + c y))``."""
     x, y, c = map(_arr, (x, y, c))
     return np.log1p(c * y / x) - c * y / (x + c * y), c * x / (x + c * y)
+
+
+def z1_hessian(x, y, a, b) -> np.ndarray:
+    """Appendix A, Hessian of Z1 (printed as H2 and labelled there as the Hessian of Z2).
+
+    ``[[-a b y^2 s3/s2, s1], [s1, -a b x^2 s3/s2]]`` with
+    ``s1 = a b x y s3/s2``, ``s2 = (y + b x)^2 ((a + 1) y + b x)^2``,
+    ``s3 = 2 (1 + a) y + (a + 2) b x``.  Scalars in, (2, 2) array out.
+    """
+    s2 = (y + b * x) ** 2 * ((a + 1) * y + b * x) ** 2
+    s3 = 2 * (1 + a) * y + (a + 2) * b * x
+    s1 = a * b * x * y * s3 / s2
+    return np.array([[-a * b * y ** 2 * s3 / s2, s1], [s1, -a * b * x ** 2 * s3 / s2]])
+
+
+def z2_hessian(x, y, c) -> np.ndarray:
+    """Appendix A, Hessian of Z2 (printed as H1 and labelled there as the Hessian of Z1).
+
+    ``c^2/(x + c y)^2 [[-y^2/x, y], [y, -x]]``; singular (Z2 is a perspective).
+    Scalars in, (2, 2) array out.
+    """
+    return c ** 2 / (x + c * y) ** 2 * np.array([[-y ** 2 / x, y], [y, -x]])
 
 
 def f1_ub(x, y, x0, y0, c):
@@ -474,12 +496,15 @@ def dist_sq_lin(q, q0, qk, H):
 
 # ------------------------------------------------------- generic numerics
 def numeric_gradient(f: Callable, x, h: float = 1e-6) -> np.ndarray:
-    """Central finite-difference gradient of a scalar function ``f`` at ``x`` (generic)."""
+    """Central finite-difference gradient of a scalar function ``f`` at ``x`` (generic).
+
+    Relative step ``h * |x_i|`` per coordinate (``h`` where ``x_i = 0``).
+    """
     x = _arr(x).ravel()
     g = np.empty_like(x)
     for i in range(x.size):
         e = np.zeros_like(x)
-        e[i] = h * max(1.0, abs(x[i]))
+        e[i] = h * (abs(x[i]) if x[i] != 0 else 1.0)
         g[i] = (f(x + e) - f(x - e)) / (2.0 * e[i])
     return g
 
@@ -487,11 +512,11 @@ def numeric_gradient(f: Callable, x, h: float = 1e-6) -> np.ndarray:
 def numeric_hessian(f: Callable, x, h: float = 1e-4) -> np.ndarray:
     """Central finite-difference Hessian of a scalar function ``f`` at ``x`` (generic).
 
-    Step ``h * max(1, |x_i|)`` per coordinate; symmetrised.
+    Relative step ``h * |x_i|`` per coordinate (``h`` where ``x_i = 0``); symmetrised.
     """
     x = _arr(x).ravel()
     n = x.size
-    steps = h * np.maximum(1.0, np.abs(x))
+    steps = h * np.where(x != 0, np.abs(x), 1.0)
     Hm = np.empty((n, n))
     for i in range(n):
         for j in range(n):

@@ -1,4 +1,4 @@
-"""Command line: ``python -m thzuur_lib {params,run} ...``.
+"""Command line: ``python -m thzuur_lib {params,run,reproduce} ...``.
 
 Bad input exits with status 2 and a one-line message on stderr.
 """
@@ -56,6 +56,9 @@ def build_parser() -> argparse.ArgumentParser:
     pr.add_argument("--set", action="append", metavar="NAME=VALUE", help="change a parameter")
     pr.add_argument("--json", dest="json_out", default=None, metavar="OUT", help="write results to OUT")
     pr.add_argument("--no-progress", action="store_true", help="no progress bar")
+
+    from .reproduce import add_reproduce_parser
+    add_reproduce_parser(sub)
     return p
 
 
@@ -114,6 +117,9 @@ def main(argv=None) -> int:
     try:
         if args.command == "params":
             return _cmd_params(args)
+        if args.command == "reproduce":
+            from .reproduce import cmd_reproduce
+            return cmd_reproduce(args)
         return _cmd_run(args)
     except ValueError as exc:  # includes NoCyclicPathError
         print(f"{parser.prog}: error: {exc}", file=sys.stderr)

@@ -76,7 +76,7 @@ def plot_geometry(ax, params: Params, ue: np.ndarray, q: np.ndarray | None = Non
         ax.plot(q[:, 0], q[:, 1], "-", color="tab:blue", lw=1.5, label=q_label)
         ax.plot(q[:, 0], q[:, 1], ".", color="tab:blue", ms=2.5)
         if arrow and len(q) > 3:
-            ax.annotate("", xy=q[3], xytext=q[0],
+            ax.annotate("", xy=q[max(3, len(q) // 12)], xytext=q[0],
                         arrowprops=dict(arrowstyle="->", color="tab:blue", lw=1.5))
     ax.plot(*qb, "ks", ms=8, label="BS $q_b$")
     ax.plot(ue[:, 0], ue[:, 1], "o", color="tab:red", ms=7, label="users")

@@ -17,6 +17,7 @@ answer as a proposal: evaluate the exact objective and the constraints.
 from __future__ import annotations
 
 import time
+import warnings
 from dataclasses import dataclass, field
 
 import cvxpy as cp
@@ -69,7 +70,10 @@ def solve_problem(prob: cp.Problem, attempts=ATTEMPTS) -> SolveInfo:
             info.log.append(f"{name}: not installed")
             continue
         try:
-            prob.solve(solver=solver, **opts)
+            with warnings.catch_warnings():
+                # the status says it already; the caller records it
+                warnings.filterwarnings("ignore", message="Solution may be inaccurate")
+                prob.solve(solver=solver, **opts)
             status = prob.status
         except (cp.error.SolverError, ArithmeticError, ValueError) as exc:
             status = f"error: {type(exc).__name__}: {str(exc)[:120]}"

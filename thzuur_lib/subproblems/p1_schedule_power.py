@@ -63,7 +63,10 @@ from ..params import Params
 from ..power import flight_power
 
 __all__ = ["solve_p1", "build_p1_model", "p1_coefficients", "round_schedule",
-           "repair_schedule", "recover_power", "P1Model", "ZT_FLOOR"]
+           "repair_schedule", "recover_power", "P1Model", "ZT_FLOOR", "MU_RESTART"]
+
+#: Penalty price used after the first outer round when ``mu0 = 0``.
+MU_RESTART = 1e-3
 
 #: Floor on the expansion point zt0 in f1_ub (its gradient is 0/0 at zt0 = 0).
 ZT_FLOOR = 1e-6
@@ -232,7 +235,7 @@ def round_schedule(zt: np.ndarray) -> np.ndarray:
     return np.floor(z + 0.5)
 
 
-def recover_power(zt: np.ndarray, pt: np.ndarray, eps: float = 1e-9) -> np.ndarray:
+def recover_power(zt: np.ndarray, pt: np.ndarray, eps: float = ZT_FLOOR) -> np.ndarray:
     """``p_k = pt / zt`` (W), 0 where ``zt <= eps``."""
     zt = np.asarray(zt, dtype=float)
     pt = np.asarray(pt, dtype=float)
@@ -294,7 +297,8 @@ def repair_schedule(zeta: np.ndarray, zt: np.ndarray, pk: np.ndarray,
         z[n] = 0.0
         z[n, keep] = 1.0
     # powers off where unscheduled
-    off = (z == 0) & (p != 0)
+    tiny = 1e-6 * params.pk_max        # below this a power change is numerical noise
+    off = (z == 0) & (np.abs(p) > tiny)
     p[z == 0] = 0.0
     # C4
     clipped = (p < 0) | (p > params.pk_max)
@@ -305,7 +309,7 @@ def repair_schedule(zeta: np.ndarray, zt: np.ndarray, pk: np.ndarray,
     if ave > params.pk_ave:
         scale = params.pk_ave / ave * (1.0 - 1e-12)
         p = p * scale
-    changed = np.any((z != z_in) | ~np.isclose(p, p0, rtol=1e-12, atol=0.0), axis=1)
+    changed = np.any((z != z_in) | (np.abs(p - p0) > tiny), axis=1)
     info = {"c2_slots": int(len(many)), "powered_off": int(off.sum()),
             "clipped": int(clipped.sum()), "c3_scale": float(scale),
             "slots_changed": int(changed.sum()), "slots": int(N)}
@@ -337,7 +341,7 @@ def _value(m, objective: str) -> float:
 # ----------------------------------------------------------------------- solve
 def solve_p1(design: Design, params: Params, ue: np.ndarray, objective: str = "msee",
              *, tol: float = 1e-4, max_inner: int = 8, max_outer: int = 8,
-             max_iter: int = 30, mu0: float = 0.01, mu_factor: float = 3.0,
+             max_iter: int = 30, mu0: float = 3e-3, mu_factor: float = 3.0,
              bin_tol: float = 1e-3, **options) -> BlockProposal:
     """Block (P1): penalty SCA over (zt, pt), then round and repair.
 
@@ -356,7 +360,12 @@ def solve_p1(design: Design, params: Params, ue: np.ndarray, objective: str = "m
     max_inner, max_outer, max_iter : int
         Inner SCA rounds per penalty value, penalty rounds, and total solves.
     mu0, mu_factor : float
-        First penalty price (bps/Hz per slot) and its growth per outer round.
+        First penalty price (bps/Hz per slot) and its growth per outer round
+        (with ``mu0 = 0`` the second round starts at :data:`MU_RESTART`).
+        The default 3e-3 was picked on the default setup from
+        {0, 1e-3, 3e-3, 1e-2, 3e-2, 1e-1}: a large ``mu0`` pins the schedule
+        to the start vertex (at 0.1 only 5 slots move), a tiny one lets the
+        relaxation spread out first.
     bin_tol : float
         The relaxed schedule counts as binary when ``max min(zt, 1 - zt) < bin_tol``.
 
@@ -450,7 +459,7 @@ def solve_p1(design: Design, params: Params, ue: np.ndarray, objective: str = "m
             binary_reached = True
             stop = "binary"
             break
-        mu *= mu_factor
+        mu = mu * mu_factor if mu > 0 else MU_RESTART
 
     wall = time.perf_counter() - t_start
     model_t = best["model_t"] if best["model_t"] is not None else (last["t"] if last else None)
@@ -462,6 +471,7 @@ def solve_p1(design: Design, params: Params, ue: np.ndarray, objective: str = "m
         "relaxed_msee" if objective == "msee" else "relaxed_masr":
             (last["relaxed"] if last else None),
         "relaxed_value": (last["relaxed"] if last else None),
+        "relaxed_best_value": (max(trace["relaxed_exact"]) if trace["relaxed_exact"] else None),
         "model_t_final": (last["t"] if last else None),
         "model_t_best": best["model_t"],
         "mu_trace": trace["mu"], "eta_trace": trace["eta"], "t_trace": trace["t"],

@@ -1,5 +1,549 @@
-"""Placeholder: being written."""
+"""Block (P4): trajectory and velocity by Dinkelbach's method (Algorithm 1).
+
+With the schedule ``zeta``, the powers ``pk, pu, pb`` fixed, (P4) maximises
+``min_k ASR_k(q) / mean P_f(v)`` over ``(q, v)`` subject to C9-C14.  Algorithm 1
+of Mamaghani and Hong (2022) fixes ``lambda^(m)`` (the exact ratio at the
+current point, numerator in bps/Hz and denominator ``P_f / P_lim`` as in the
+paper's normalisation Remark) and solves the convex restriction (P4.5)
+
+    maximise  psi - lambda^(m) omega
+    s.t.      C10-C14,  omega >= mean(P_f^ub(v, mu)) / P_lim,  omega <= 1 (C9),
+              mu >= 0,  (prop_cvx),  (45c) for every k,  (45d),  u^2 <= dist_sq_lin,
+              (rk_ub), (cvx_36e),  ||q[n] - q^(m)[n]|| <= Delta (trust region),
+
+then updates ``lambda`` and repeats until ``|F| <= eps2`` with
+``F = minASR(new) - lambda^(m) mean P_f(new) / P_lim`` (exact values).
+
+Bounds used (one source of truth: :mod:`thzuur_lib.bounds`):
+
+* ``flight_power_ub_cvx`` (coefficient 3, errata item 3) with the slack
+  ``mu`` and the tangent ``induced_lin_lhs`` of (prop_ncvx);
+* ``f41_lb`` (Lemma 3) for ``ln(1 + SNR_b)``, ``f42_cvx`` (exact, DCP) and
+  ``f44_lb`` for ``ln(1 + SNR_u) = f42(s, w) - f44(w)``;
+* ``f43_lb`` for (45d) and ``dist_sq_lin`` for the last constraint of (P4.5).
+
+Two departures from the printed model, both keep (P4.5) a *restriction*
+(every feasible point of the model is feasible for (P4) with an exact
+objective at least the model's):
+
+1. The term ``epsilon = r w / (p_k p_u)`` of ``1/SNR_b`` is kept, not dropped.
+   The product is bounded by the AM-GM inequality
+   ``r w <= (theta r^2 + w^2 / theta) / 2`` with ``theta = w0 / r0`` (tight,
+   with equal gradient, at the expansion point), and the convex upper bound
+   is passed as the ``y`` argument of ``f41_lb`` (which decreases in ``y``).
+2. The constraints ``c0 d^2 exp(a_f d) <= r`` (``c0 = N0 / beta0``,
+   ``d = ||[q - q_k, H]||``) are written exactly in DCP with the exponential
+   cone: ``x >= d`` (SOC), ``t >= (a_f/2) x^2``, ``rel_entr(x, S) + t <= 0``
+   (i.e. ``x exp((a_f/2) x) <= S``) and ``S^2 <= r / c0``.  (The Remark after
+   (P4.5) gives an equivalent route through ``t1 >= d^2``,
+   ``t2 >= a_f t1^{3/2}``, ``t2 + rel_entr(t1, r/c0) <= 0``; it is exact too,
+   but it prints the constraint as ``... >= y``, the non-convex direction.)
+
+Because every bound is global and tight at the expansion point, the exact
+Dinkelbach objective cannot fall in exact arithmetic.  The trust region
+``||q[n] - q^(m)[n]|| <= Delta`` (default 5 m, halved and the step rejected
+whenever the exact MSEE of a round falls or the round is infeasible after
+projection) is there for the inexact world: the tangent bounds
+(``f41_lb``, ``f43_lb``, ``f44_lb``, ``dist_sq_lin``, ``induced_lin_lhs``)
+become loose far from the expansion point, so a long step is mostly spent
+on a pessimistic model, and an inaccurate solve of a badly scaled
+exponential-cone model can land on a worse point.  The trust region keeps
+each step where the model is accurate and gives a rejection mechanism.
+
+Only the scheduled pairs ``(n, k)`` with ``zeta_k[n] > 0``, ``p_k[n] > 0`` and
+``p_u[n] > 0`` enter the rate constraint (others contribute exactly 0 to the
+ASR), so the slacks ``r, s, u`` have one entry per scheduled pair (``M <= N``
+for a binary schedule) rather than ``N K``.
+
+The model can be built DPP (``dpp=True``: expansion point, ``lambda`` and
+``Delta`` as ``cp.Parameter``), but on the default setup the DPP compile
+takes about 11 s against 0.2 s for a plain rebuild, so by default every round
+rebuilds the problem with constants.  Either way the affine bounds are
+evaluated through the :mod:`~thzuur_lib.bounds` functions at unit points to
+obtain their coefficients (see :func:`_affine_coeffs`), so no formula is
+re-implemented here.
+
+Solver.  Near a Dinkelbach fixed point the objective ``psi - lambda omega``
+tends to 0, so Clarabel's relative and absolute gap tests (1e-8) both
+become an absolute test on a number of about 0.04, and on this
+exponential-cone model Clarabel stops ``AlmostSolved`` (gap about 5e-7,
+residuals about 1e-11).  The library's fallback chain would then spend
+about 30 to 50 s per round in robust Clarabel and SCS.  This block therefore
+passes its own chain :data:`P4_ATTEMPTS` to
+:func:`thzuur_lib.solver.solve_problem`, starting with Clarabel at a gap
+tolerance of 1e-6 (100 times below ``eps2``); every point is evaluated
+exactly afterwards anyway.
+"""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import cvxpy as cp
+import numpy as np
+
+from .. import bounds as _b
+from .. import solver as _solver
+from ..blocks import BlockProposal
+from ..channel import distance_uav_bs, distance_uav_users
+from ..constraints import check_constraints
+from ..design import Design
+from ..metrics import evaluate
+from ..params import Params
+from ..power import flight_power
+
+__all__ = ["solve_p4", "build_p45_model", "P45Model", "exact_ratio", "P4_ATTEMPTS"]
+
+#: Fallback chain of this block (see the module docstring): Clarabel with a duality-gap
+#: tolerance of 1e-6 (100 times below eps2 = 1e-4; every point is re-evaluated exactly),
+#: then the library's chain (default Clarabel, robust Clarabel, SCS).
+P4_ATTEMPTS = (("clarabel-gap1e-6", cp.CLARABEL, {"tol_gap_abs": 1e-6, "tol_gap_rel": 1e-6}),
+               *_solver.ATTEMPTS)
 
 
-def solve_p4(design, params, ue, objective="msee", **options):
-    raise NotImplementedError("solve_p4 is being written")
+def _solve(prob: cp.Problem):
+    """``_solver.solve_problem`` (module attribute, so tests can monkeypatch it) with P4_ATTEMPTS."""
+    try:
+        return _solver.solve_problem(prob, attempts=P4_ATTEMPTS)
+    except TypeError:  # an injected replacement that takes only ``prob``
+        return _solver.solve_problem(prob)
+
+_PB_FLOOR = 1e-12  # W; k3 = p_b must be > 0 inside f42/f44 (log of k3)
+_KAPPA = 1e3       # m^2; r, s, w are carried in units of kappa * N0 / beta0 (values 0.1 to 5)
+
+
+# ---------------------------------------------------------------- helpers
+def exact_ratio(design: Design, params: Params, ue: np.ndarray) -> tuple[float, float, float]:
+    """Exact (min_k ASR_k, mean P_f / P_lim, ratio) in the paper's normalisation.
+
+    Returns
+    -------
+    masr : float, bps/Hz
+    pf_norm : float, mean flight power divided by P_lim (dimensionless)
+    ratio : float, ``masr / pf_norm`` (bps/Hz); ``B ratio / P_lim / 1e6`` is the MSEE in Mbit/J.
+    """
+    m = evaluate(design, params, ue)
+    pf = m.afpc / params.P_lim
+    return m.masr, pf, m.masr / pf
+
+
+def _affine_coeffs(fn, nvar: int):
+    """Coefficients of an elementwise affine function ``fn(x1, .., xn)`` (numpy).
+
+    Returns ``(const, [slope_1, .., slope_n])`` from evaluations at the origin
+    and at the unit points; used to feed the library's tangent bounds into
+    ``cp.Parameter`` objects without re-implementing them.
+    """
+    zero = [0.0] * nvar
+    const = np.asarray(fn(*zero), dtype=float)
+    slopes = []
+    for i in range(nvar):
+        e = list(zero)
+        e[i] = 1.0
+        slopes.append(np.asarray(fn(*e), dtype=float) - const)
+    return const, slopes
+
+
+@dataclass
+class P45Model:
+    """The compiled-once (P4.5) model and the data it was built for.
+
+    Attributes
+    ----------
+    problem : cvxpy.Problem
+    var : dict of cvxpy.Variable (``psi, omega, mu, q, v, s, r, w, u`` and the
+        exponential-cone slacks ``xr, tr, Sr, xw, tw, Sw``) and the expression
+        ``rate`` (the left side of (45c), one entry per user, bps/Hz)
+    par : dict of cvxpy.Parameter (expansion-point coefficients, ``lam``, ``q0``, ``delta``)
+    pairs : (M, 2) int array of scheduled ``(n, k)``
+    objective : ``"msee"`` or ``"masr"``
+    """
+
+    problem: cp.Problem | None
+    var: dict
+    par: dict
+    pairs: np.ndarray
+    objective: str
+    consts: dict = field(default_factory=dict)
+    dpp: bool = False
+    assemble: object = None
+
+    def _set(self, name: str, value) -> None:
+        if self.dpp:
+            self.par[name].value = value
+        else:
+            self.par[name] = np.asarray(value, dtype=float) if np.ndim(value) else float(value)
+
+    def set_point(self, q0: np.ndarray, v0: np.ndarray, lam: float, delta: float,
+                  params: Params, ue: np.ndarray) -> dict:
+        """Set the expansion point ``(q0, v0)``, ``lambda`` and the trust radius ``delta`` (m).
+
+        Returns the exact slack values at the point (used as a warm start and in tests).
+        """
+        c = self.consts
+        nn, kk = self.pairs[:, 0], self.pairs[:, 1]
+        c0, a_f, H, ka = c["c0"], params.a_f, params.H, _KAPPA
+        d_ku = distance_uav_users(q0, ue, H)[nn, kk]            # (M,) m
+        d_bu = distance_uav_bs(q0, params.q_b, H)                # (N,) m
+        r0 = d_ku ** 2 * np.exp(a_f * d_ku) / ka                  # r = 1 / (kappa c0 g_ku)
+        w0 = d_bu ** 2 * np.exp(a_f * d_bu) / ka
+        u0 = d_ku
+        mu0 = _b.induced_mu(np.linalg.norm(v0, axis=1), params.nu0)
+        w0p = w0[nn]
+        # (45c), first term: f41 with y = w + (kappa c0/pk) r w, r w bounded by AM-GM
+        k0s, k1s, pk = c["k0s"], c["k1s"], c["pk"]
+        y0 = w0p + ka * c0 * r0 * w0p / pk
+        cst, (sx, sy) = _affine_coeffs(lambda x, y: _b.f41_lb(x, y, r0, y0, k0s, k1s), 2)
+        theta = w0p / r0
+        self._set("f41_c", cst)
+        self._set("f41_r", sx)
+        self._set("f41_w", sy)
+        # square roots of the nonnegative coefficients of r^2 and w^2: the model uses
+        # square(sqrt(coef) r), which keeps the SOC well scaled (coef ~ 1e-10, r^2 ~ 1e7)
+        self._set("f41_rr", np.sqrt(np.maximum(-sy * ka * c0 / (2.0 * pk) * theta, 0.0)))
+        self._set("f41_ww", np.sqrt(np.maximum(-sy * ka * c0 / (2.0 * pk) / theta, 0.0)))
+        # (45c), third term: f44_lb(w; w0, k3)
+        cst, (sw,) = _affine_coeffs(lambda x: _b.f44_lb(x, w0p, c["k3s"]), 1)
+        self._set("f44_c", cst)
+        self._set("f44_w", sw)
+        # (45d): s <= f43_lb(u; u0, a_f) / kappa (s in units of kappa c0)
+        cst, (su,) = _affine_coeffs(lambda x: _b.f43_lb(x, u0, a_f), 1)
+        self._set("f43_c", cst / ka)
+        self._set("f43_u", su / ka)
+        # last constraint of (P4.5): u^2 <= dist_sq_lin(q; q0, q_k, H)
+        ex = np.zeros_like(q0)
+        ex[:, 0] = 1.0
+        ey = np.zeros_like(q0)
+        ey[:, 1] = 1.0
+        D0 = _b.dist_sq_lin(np.zeros_like(q0), q0, ue, H)[nn, kk]
+        Dx = _b.dist_sq_lin(ex, q0, ue, H)[nn, kk] - D0
+        Dy = _b.dist_sq_lin(ey, q0, ue, H)[nn, kk] - D0
+        self._set("dl_c", D0)
+        self._set("dl_g", np.column_stack([Dx, Dy]))
+        # (prop_cvx): induced_lin_lhs(mu, v; mu0, v0, nu0) >= mu^-2
+        N = q0.shape[0]
+        L0 = _b.induced_lin_lhs(np.zeros(N), np.zeros((N, 2)), mu0, v0, params.nu0)
+        Lm = _b.induced_lin_lhs(np.ones(N), np.zeros((N, 2)), mu0, v0, params.nu0) - L0
+        Lx = _b.induced_lin_lhs(np.zeros(N), ex, mu0, v0, params.nu0) - L0
+        Ly = _b.induced_lin_lhs(np.zeros(N), ey, mu0, v0, params.nu0) - L0
+        self._set("ind_c", L0)
+        self._set("ind_mu", Lm)
+        self._set("ind_v", np.column_stack([Lx, Ly]))
+        self._set("lam", max(float(lam), 0.0))
+        self._set("q0", np.asarray(q0, dtype=float))
+        self._set("delta", float(delta))
+        if not self.dpp:  # rebuild with constants: 0.2 s instead of an 11 s DPP compile
+            self.problem = self.assemble(self.par)
+        return {"r": r0, "w": w0, "u": u0, "mu": mu0, "s": r0.copy()}
+
+
+def _pairs(design: Design) -> np.ndarray:
+    pu = design.pu[:, None] + np.zeros_like(design.pk)
+    mask = (design.zeta > 0) & (design.pk > 0) & (pu > 0)
+    return np.argwhere(mask)
+
+
+def build_p45_model(design: Design, params: Params, ue: np.ndarray,
+                    objective: str = "msee", dpp: bool = False) -> P45Model:
+    """Build the (P4.5) model for the fixed schedule and powers of ``design``.
+
+    Parameters
+    ----------
+    design : Design
+        Supplies ``zeta, pk, pu, pb`` (fixed) and the first expansion point ``(q, v)``.
+    params : Params
+    ue : (K, 2) array, m
+    objective : {"msee", "masr"}
+        ``"masr"`` drops C9 (``omega <= 1``); ``lambda`` is then set to 0 by the caller.
+    dpp : bool
+        ``True``: the expansion point, ``lambda`` and ``Delta`` are ``cp.Parameter``
+        objects and the problem is compiled once (``is_dpp()`` holds).  ``False``
+        (default): :meth:`P45Model.set_point` rebuilds the problem with constants.
+        Measured on the default setup (N = 100, K = 5): the DPP compile takes
+        about 11 s, a plain rebuild and compile about 0.2 s per round, so for the
+        10 to 15 rounds of a block the rebuild is faster.
+
+    Returns
+    -------
+    P45Model
+        Already set at ``(design.q, design.v)`` with the exact ``lambda`` and a
+        trust radius ``2 R2`` (inactive).  ``model.problem.is_dcp()`` holds.  Slack units:
+        ``r, s, w`` are in units of ``kappa c0`` with ``c0 = N0 / beta0`` and
+        ``kappa = 1e3`` m^2 (so ``r = d^2 exp(a_f d) / kappa`` at equality),
+        ``u`` and ``xr, xw`` in m, ``omega`` is ``mean P_f^ub / P_lim``.
+    """
+    if objective not in ("msee", "masr"):
+        raise ValueError(f"objective must be 'msee' or 'masr', got {objective!r}")
+    p = params
+    N, K = design.N, design.K
+    ue = np.asarray(ue, dtype=float)
+    pairs = _pairs(design)
+    M = len(pairs)
+    nn, kk = (pairs[:, 0], pairs[:, 1]) if M else (np.zeros(0, int), np.zeros(0, int))
+    c0 = p.N0 / p.beta0
+    pk = design.pk[nn, kk]
+    pu = design.pu[nn]
+    pb = np.maximum(design.pb[nn], _PB_FLOOR)
+    # constants of (36c) in the scaled slacks r/(kappa c0), w/(kappa c0), s/(kappa c0)
+    ka = _KAPPA
+    k0s = (pu + design.pb[nn]) / (pk * pu) * c0 * ka
+    k1s = c0 * ka / pu
+    k2s = pk / (c0 * ka)
+    k3s = pb / (c0 * ka)
+    qI = np.asarray(p.q_I)
+    qb = np.asarray(p.q_b)
+    # Boxes on the slacks r, w (units of kappa c0): the largest value d^2 exp(a_f d) can
+    # take anywhere in the flying region C14.  They cut nothing from (P4) (r = g(q)
+    # always fits) but remove the unbounded directions that made the interior
+    # point iterates drift when a user's rate constraint is slack.
+    def _g(dist):
+        return dist ** 2 * np.exp(p.a_f * dist)
+    dmax_k = np.sqrt((np.linalg.norm(ue - qb[None, :], axis=1) + p.R2) ** 2 + p.H ** 2)
+    r_max = 1.01 * _g(dmax_k[kk]) / ka if M else np.zeros(0)
+    w_max = 1.01 * _g(math.sqrt(p.R2 ** 2 + p.H ** 2)) / ka
+    sq = math.sqrt(ka)
+
+    q = cp.Variable((N, 2), name="q")
+    v = cp.Variable((N, 2), name="v")
+    mu = cp.Variable(N, name="mu", pos=True)
+    omega = cp.Variable(name="omega")
+    psi = cp.Variable(name="psi")
+    w = cp.Variable(N, name="w", pos=True)
+    xw = cp.Variable(N, name="xw")
+    tw = cp.Variable(N, name="tw")
+    Sw = cp.Variable(N, name="Sw")
+    var = {"q": q, "v": v, "mu": mu, "omega": omega, "psi": psi, "w": w,
+           "xw": xw, "tw": tw, "Sw": Sw}
+    if M:
+        var.update(r=cp.Variable(M, name="r", pos=True), s=cp.Variable(M, name="s", pos=True),
+                   u=cp.Variable(M, name="u", nonneg=True), xr=cp.Variable(M, name="xr"),
+                   tr=cp.Variable(M, name="tr"), Sr=cp.Variable(M, name="Sr"))
+    par: dict = {}
+    if dpp:
+        par = {"lam": cp.Parameter(nonneg=True, name="lam"),
+               "q0": cp.Parameter((N, 2), name="q0"),
+               "delta": cp.Parameter(nonneg=True, name="delta"),
+               "ind_c": cp.Parameter(N), "ind_mu": cp.Parameter(N),
+               "ind_v": cp.Parameter((N, 2))}
+        if M:
+            for name in ("f41_c", "f41_r", "f41_w", "f44_c", "f44_w", "f43_c", "f43_u", "dl_c"):
+                par[name] = cp.Parameter(M, name=name)
+            par["f41_rr"] = cp.Parameter(M, nonneg=True, name="f41_rr")
+            par["f41_ww"] = cp.Parameter(M, nonneg=True, name="f41_ww")
+            par["dl_g"] = cp.Parameter((M, 2), name="dl_g")
+    b = 0.5 * p.a_f
+    Sel = np.zeros((M, N))
+    Sel[np.arange(M), nn] = 1.0
+    A = np.zeros((K, M))
+    A[kk, np.arange(M)] = design.zeta[nn, kk] / (2.0 * N * math.log(2.0))
+    qk = ue[kk]
+
+    def assemble(par: dict) -> cp.Problem:
+        """(P4.5) with the expansion-point data ``par`` (Parameters or arrays)."""
+        cons = [
+            q[0] == qI, q[N - 1] == qI,                                    # C10
+            q[1:] == q[:-1] + v[:-1] * p.dt,                                # C11
+            cp.norm(v, 2, axis=1) <= p.v_max,                              # C12
+            cp.norm(v[1:] - v[:-1], 2, axis=1) <= p.dv_max,                # C13
+            cp.norm(q - qb[None, :], 2, axis=1) <= p.R2,                   # C14
+            cp.norm(q - par["q0"], 2, axis=1) <= par["delta"],             # trust region
+            # (cvx_36e) exactly: d_bu^2 exp(a_f d_bu) <= kappa w
+            xw >= cp.norm(cp.hstack([q - qb[None, :], np.full((N, 1), p.H)]), 2, axis=1),
+            b * cp.square(xw) <= tw,
+            cp.rel_entr(xw, sq * Sw) + tw <= 0,
+            cp.square(Sw) <= w,
+            w <= w_max,                                                    # valid box
+        ]
+        if objective == "msee":
+            cons += [
+                omega >= cp.sum(_b.flight_power_ub_cvx(v, mu, p)) / (N * p.P_lim),  # (P4.2)
+                par["ind_c"] + cp.multiply(par["ind_mu"], mu)
+                + cp.sum(cp.multiply(par["ind_v"], v), axis=1) >= cp.power(mu, -2),  # (prop_cvx)
+                omega <= 1.0,                                              # C9
+            ]
+        else:  # MASR: C9 dropped and lambda = 0, so mu and omega play no role
+            cons.append(omega == 0.0)
+        if M:
+            r, s, u = var["r"], var["s"], var["u"]
+            xr, tr, Sr = var["xr"], var["tr"], var["Sr"]
+            qp = Sel @ q
+            wp = Sel @ w
+            term41 = (par["f41_c"] + cp.multiply(par["f41_r"], r) + cp.multiply(par["f41_w"], wp)
+                      - cp.square(cp.multiply(par["f41_rr"], r))
+                      - cp.square(cp.multiply(par["f41_ww"], wp)))
+            term42 = _b.f42_cvx(s, wp, k2s, k3s)
+            term44 = par["f44_c"] + cp.multiply(par["f44_w"], wp)
+            rate = A @ (term41 - term42 + term44)                           # (K,) bps/Hz
+            var["rate"] = rate
+            cons += [
+                rate >= psi,                                                # (45c)
+                s <= par["f43_c"] + cp.multiply(par["f43_u"], u),           # (45d)
+                cp.square(u) <= par["dl_c"] + cp.sum(cp.multiply(par["dl_g"], qp), axis=1),
+                # (rk_ub) exactly: d_ku^2 exp(a_f d_ku) <= kappa r
+                xr >= cp.norm(cp.hstack([qp - qk, np.full((M, 1), p.H)]), 2, axis=1),
+                b * cp.square(xr) <= tr,
+                cp.rel_entr(xr, sq * Sr) + tr <= 0,
+                cp.square(Sr) <= r,
+                r <= r_max,                                                 # valid box
+            ]
+            if np.any(A.sum(axis=1) == 0):  # a user with no scheduled slot has ASR 0
+                cons.append(psi <= 0)
+        else:
+            cons.append(psi <= 0)
+        return cp.Problem(cp.Maximize(psi - par["lam"] * omega), cons)
+
+    consts = {"c0": c0, "pk": pk, "pu": pu, "k0s": k0s, "k1s": k1s, "k2s": k2s, "k3s": k3s}
+    model = P45Model(None, var, par, pairs, objective, consts, dpp=dpp, assemble=assemble)
+    if dpp:
+        model.problem = assemble(par)
+    lam = exact_ratio(design, p, ue)[2] if objective == "msee" else 0.0
+    model.set_point(design.q, design.v, lam, 2.0 * p.R2, p, ue)
+    return model
+
+
+def _project(design: Design, q: np.ndarray, v: np.ndarray, params: Params,
+             objective: str) -> Design | None:
+    """Clean a solver answer into a design that passes check_constraints (or None).
+
+    Pins C10 exactly, rebuilds ``v[:-1]`` from C11, and if C12-C14 fail by a
+    hair shrinks the loop towards q_I (``q_I + alpha (q - q_I)``, alpha slightly
+    below 1), which scales every velocity and velocity change by alpha and
+    keeps C14 (a convex combination with q_I).
+    """
+    qI = np.asarray(params.q_I)
+    q = np.array(q, dtype=float)
+    q[0] = q[-1] = qI
+    v = np.array(v, dtype=float)
+    for alpha in (1.0, 1 - 1e-8, 1 - 1e-7, 1 - 1e-6, 1 - 1e-5, 1 - 1e-4):
+        qa = qI + alpha * (q - qI)
+        va = v * alpha
+        va[:-1] = (qa[1:] - qa[:-1]) / params.dt
+        cand = design.with_(q=qa, v=va)
+        rep = check_constraints(cand, params)
+        failed = [c for c in rep.failed() if not (objective == "masr" and c == "C9")]
+        if not failed:
+            return cand
+    return None
+
+
+def solve_p4(design: Design, params: Params, ue: np.ndarray, objective: str = "msee",
+             max_rounds: int = 15, eps2: float | None = None, delta0: float = 5.0,
+             delta_min: float = 0.05, tol: float = 1e-4, **options) -> BlockProposal:
+    """Block (P4): Dinkelbach's method (Algorithm 1) on (P4.5), with a trust region.
+
+    Parameters
+    ----------
+    design : Design
+        Current feasible design; only ``q`` and ``v`` change.
+    params : Params
+    ue : (K, 2) array, m
+    objective : {"msee", "masr"}
+        ``"msee"``: maximise ``min_k ASR_k / mean P_f`` under C9-C14.
+        ``"masr"``: maximise ``min_k ASR_k`` under C10-C14 (``lambda = 0``, C9 dropped).
+    max_rounds : int
+        Maximum number of Dinkelbach rounds (convex solves).
+    eps2 : float, optional
+        Dinkelbach tolerance on ``|F|`` (bps/Hz, normalised); default ``params.eps2``.
+    delta0 : float
+        Initial trust radius, m; halved on every rejected round.
+    delta_min : float
+        Stop when the trust radius falls below this, m.
+    tol : float
+        For ``"masr"``: stop when the fractional increase of min ASR is below ``tol``.
+
+    Returns
+    -------
+    BlockProposal
+        ``model_value``: for ``"msee"`` the model's ``B psi / (omega P_lim) / 1e6``
+        (Mbit/J) of the last accepted round, for ``"masr"`` its ``psi`` (bps/Hz);
+        ``info`` holds per-round ``lambda``, ``F``, exact MSEE, trust radius,
+        acceptance, solver status and times, and the compile time.
+    """
+    t_start = time.perf_counter()
+    eps2 = params.eps2 if eps2 is None else float(eps2)
+    p = params
+    masr0, pf0, lam0 = exact_ratio(design, p, ue)
+    msee0 = evaluate(design, p, ue).msee
+    info = {"rounds": 0, "lambda": [], "F": [], "msee": [msee0], "masr": [masr0],
+            "delta": [], "accepted": [], "solver_status": [], "solver_attempts": [],
+            "round_solver_s": [], "round_wall_s": [], "model_psi": [], "model_omega": [],
+            "pairs": 0, "converged": False, "stop": "", "build_s": 0.0}
+    best, best_val = design, (lam0 if objective == "msee" else masr0)
+    lam = lam0 if objective == "msee" else 0.0
+    status, solver_s, model_value = "not solved", 0.0, None
+    try:
+        tb = time.perf_counter()
+        model = build_p45_model(design, p, ue, objective)
+        info["build_s"] = time.perf_counter() - tb
+        info["pairs"] = int(len(model.pairs))
+    except Exception as exc:  # never crash a run
+        return BlockProposal(design, f"model error: {type(exc).__name__}: {exc}",
+                             time.perf_counter() - t_start, 0.0, None, info)
+    delta = float(delta0)
+    cur = design
+    for m in range(max_rounds):
+        tr = time.perf_counter()
+        model.set_point(cur.q, cur.v, lam, delta, p, ue)
+        try:
+            sol = _solve(model.problem)
+        except Exception as exc:  # cvxpy errors: stop, keep the best so far
+            status = f"error: {type(exc).__name__}: {str(exc)[:120]}"
+            info["solver_status"].append(status)
+            info["stop"] = "solver exception"
+            break
+        status = sol.status
+        solver_s += sol.solver_s
+        info["rounds"] += 1
+        info["solver_status"].append(sol.status)
+        info["solver_attempts"].append(sol.attempt)
+        info["round_solver_s"].append(sol.solver_s)
+        info["lambda"].append(lam)
+        info["delta"].append(delta)
+        if not sol.ok:
+            info["accepted"].append(False)
+            info["F"].append(None)
+            info["round_wall_s"].append(time.perf_counter() - tr)
+            info["stop"] = f"solver status {sol.status}"
+            break
+        psi = float(model.var["psi"].value)
+        om = float(model.var["omega"].value)
+        info["model_psi"].append(psi)
+        info["model_omega"].append(om)
+        cand = _project(cur, model.var["q"].value, model.var["v"].value, p, objective)
+        if cand is None:
+            F, ok = None, False
+        else:
+            masr_n, pf_n, ratio_n = exact_ratio(cand, p, ue)
+            F = masr_n - lam * pf_n if objective == "msee" else masr_n - info["masr"][-1]
+            val_n = ratio_n if objective == "msee" else masr_n
+            ok = val_n >= best_val
+        info["F"].append(F)
+        info["accepted"].append(bool(ok))
+        info["round_wall_s"].append(time.perf_counter() - tr)
+        if ok:
+            prev = best_val
+            cur, best, best_val = cand, cand, val_n
+            info["msee"].append(evaluate(cand, p, ue).msee)
+            info["masr"].append(masr_n)
+            if objective == "msee":
+                lam = ratio_n
+                model_value = p.B_hz * psi / (om * p.P_lim) / 1e6 if om > 0 else None
+                if abs(F) <= eps2:
+                    info["converged"], info["stop"] = True, f"|F| <= eps2 = {eps2:g}"
+                    break
+            else:
+                model_value = psi
+                if val_n - prev <= tol * max(abs(prev), 1e-12):
+                    info["converged"], info["stop"] = True, f"fractional increase < tol = {tol:g}"
+                    break
+        else:
+            delta *= 0.5
+            if delta < delta_min:
+                info["stop"] = f"trust radius below {delta_min} m"
+                break
+    else:
+        info["stop"] = info["stop"] or f"max_rounds = {max_rounds}"
+    if best is design:
+        status = f"{status}; no improvement, input design returned"
+    return BlockProposal(best, status, time.perf_counter() - t_start, solver_s, model_value, info)

@@ -1,0 +1,178 @@
+"""Tests of block (P4): the (P4.5) model and the Dinkelbach loop (Algorithm 1)."""
+from __future__ import annotations
+
+import math
+
+import cvxpy as cp
+import numpy as np
+import pytest
+
+import thzuur_lib.solver as solver_mod
+from thzuur_lib import Params, check_constraints, evaluate, initial_design, paper_drop
+from thzuur_lib.blocks import apply_block
+from thzuur_lib.channel import distance_uav_bs, distance_uav_users
+from thzuur_lib.rates import rate_bs, rate_relay
+from thzuur_lib.channel import normalised_gain_bs, normalised_gain_users
+from thzuur_lib.solver import SolveInfo
+from thzuur_lib.subproblems.p4_trajectory import _KAPPA, build_p45_model, exact_ratio, solve_p4
+
+# N = 20 slots, K = 2 users: the smallest case for which initial_design finds a loop
+SMALL = Params().replace(K=2, T=8.0, dt=0.4)
+
+
+@pytest.fixture(scope="module")
+def small():
+    p = SMALL
+    ue = paper_drop(p)
+    return p, ue, initial_design(p)
+
+
+@pytest.fixture(scope="module")
+def small_result(small):
+    p, ue, d = small
+    return solve_p4(d, p, ue, max_rounds=4)
+
+
+def _exact_slacks(model, q, v, p, ue):
+    """Exact r, w, u, s (model units) at (q, v), as set_point computes them."""
+    return model.set_point(q, v, 0.0, 1e3, p, ue)
+
+
+def test_model_is_dcp_and_dpp(small):
+    p, ue, d = small
+    for objective in ("msee", "masr"):
+        model = build_p45_model(d, p, ue, objective)
+        assert model.problem.is_dcp()
+        dpp = build_p45_model(d, p, ue, objective, dpp=True)
+        assert dpp.problem.is_dcp() and dpp.problem.is_dpp()
+        assert len(model.pairs) == int((d.zeta * d.pk > 0).sum())
+
+
+def test_model_rate_is_tight_at_expansion_point(small):
+    """At the expansion point the left side of (45c) equals the exact ASR without (.)^+."""
+    p, ue, d = small
+    model = build_p45_model(d, p, ue)
+    sl = _exact_slacks(model, d.q, d.v, p, ue)
+    model.problem = model.assemble(model.par)
+    var = model.var
+    var["q"].value, var["r"].value, var["s"].value = d.q, sl["r"], sl["s"]
+    var["w"].value, var["u"].value = sl["w"], sl["u"]
+    g_ku, g_bu = normalised_gain_users(d.q, ue, p), normalised_gain_bs(d.q, p)
+    diff = 0.5 * (rate_bs(d.zeta, d.pk, d.pu, d.pb, g_ku, g_bu)
+                  - rate_relay(d.zeta, d.pk, d.pb, g_ku, g_bu)).mean(axis=0)
+    np.testing.assert_allclose(var["rate"].value, diff, rtol=1e-9, atol=1e-12)
+
+
+def test_model_rate_is_a_lower_bound_nearby(small):
+    """(45c) is a restriction: at perturbed positions the model rate <= the exact rate.
+
+    The slacks are set to the best values the model allows at ``q``: r, w exact,
+    u = sqrt(dist_sq_lin), s = f43_lb(u) / kappa (the tightest (45d)).
+    """
+    p, ue, d = small
+    model = build_p45_model(d, p, ue)                 # expansion point d.q (constants)
+    rng = np.random.default_rng(0)
+    nn, kk = model.pairs.T
+    for _ in range(5):
+        q = d.q + rng.normal(scale=2.0, size=d.q.shape)
+        dk = distance_uav_users(q, ue, p.H)[nn, kk]
+        db = distance_uav_bs(q, p.q_b, p.H)
+        var, par = model.var, model.par
+        var["q"].value = q
+        var["r"].value = dk ** 2 * np.exp(p.a_f * dk) / _KAPPA
+        var["w"].value = db ** 2 * np.exp(p.a_f * db) / _KAPPA
+        lin = par["dl_c"] + np.sum(par["dl_g"] * q[nn], axis=1)
+        u = np.sqrt(np.maximum(lin, 0.0))
+        var["u"].value = u
+        var["s"].value = par["f43_c"] + par["f43_u"] * u
+        assert np.all(var["s"].value > 0)
+        g_ku, g_bu = normalised_gain_users(q, ue, p), normalised_gain_bs(q, p)
+        diff = 0.5 * (rate_bs(d.zeta, d.pk, d.pu, d.pb, g_ku, g_bu)
+                      - rate_relay(d.zeta, d.pk, d.pb, g_ku, g_bu)).mean(axis=0)
+        assert np.all(var["rate"].value <= diff + 1e-12)
+
+
+@pytest.mark.parametrize("dist", [10.0, 25.0, 60.8])
+def test_pathloss_epigraph_is_exact(small, dist):
+    """Minimising r at a fixed position returns d^2 exp(a_f d) / kappa (rk_ub exact)."""
+    p, ue, d = small
+    model = build_p45_model(d, p, ue)
+    _exact_slacks(model, d.q, d.v, p, ue)
+    var = model.var
+    prob = cp.Problem(cp.Minimize(cp.sum(var["r"]) + cp.sum(var["w"])),
+                      model.problem.constraints + [var["q"] == d.q, var["v"] == d.v])
+    prob.solve(solver=cp.CLARABEL)
+    nn, kk = model.pairs.T
+    dk = distance_uav_users(d.q, ue, p.H)[nn, kk]
+    np.testing.assert_allclose(var["r"].value, dk ** 2 * np.exp(p.a_f * dk) / _KAPPA, rtol=1e-5)
+    # the paper's Remark route: t1 >= D^2, t2 >= a t1^{3/2}, t2 + rel_entr(t1, y) <= 0
+    t1, t2, y = cp.Variable(), cp.Variable(), cp.Variable()
+    rem = cp.Problem(cp.Minimize(y), [t1 >= dist ** 2, t2 >= p.a_f * cp.power(t1, 1.5),
+                                      t2 + cp.rel_entr(t1, y) <= 0])
+    rem.solve(solver=cp.CLARABEL)
+    assert rem.is_dcp()
+    assert math.isclose(y.value, dist ** 2 * math.exp(p.a_f * dist), rel_tol=1e-5)
+
+
+def test_block_feasible_and_not_worse(small, small_result):
+    p, ue, d = small
+    prop = small_result
+    assert check_constraints(prop.design, p).feasible
+    before, after = evaluate(d, p, ue).msee, evaluate(prop.design, p, ue).msee
+    assert after >= before
+    assert after > 1.05 * before          # the first rounds do improve on this case
+    np.testing.assert_array_equal(prop.design.pu, d.pu)
+    np.testing.assert_array_equal(prop.design.zeta, d.zeta)
+    info = prop.info
+    assert info["rounds"] >= 1 and len(info["lambda"]) == info["rounds"]
+    # lambda is the exact ratio; B lambda / P_lim / 1e6 is the exact MSEE of the point
+    lam0 = info["lambda"][0]
+    assert math.isclose(p.B_hz * lam0 / p.P_lim / 1e6, before, rel_tol=1e-12)
+    # accepted rounds never lower the exact MSEE
+    assert all(b >= a for a, b in zip(info["msee"], info["msee"][1:]))
+    assert prop.model_value is not None and prop.model_value > 0
+
+
+def test_block_masr_objective(small):
+    p, ue, d = small
+    prop = solve_p4(d, p, ue, objective="masr", max_rounds=3)
+    rep = check_constraints(prop.design, p)
+    assert [c for c in rep.failed() if c != "C9"] == []
+    assert evaluate(prop.design, p, ue).masr >= evaluate(d, p, ue).masr
+
+
+def test_apply_block_accepts_improvement(small):
+    p, ue, d = small
+    new, rec = apply_block("p4", solve_p4, d, p, ue, max_rounds=2)
+    assert rec["after"] >= rec["before"]
+    assert check_constraints(new, p).feasible
+
+
+def test_injected_solver_exception_keeps_design(small, monkeypatch):
+    p, ue, d = small
+
+    def boom(prob, *a, **k):
+        raise cp.error.SolverError("injected")
+
+    monkeypatch.setattr(solver_mod, "solve_problem", boom)
+    new, rec = apply_block("p4", solve_p4, d, p, ue)
+    assert new is d
+    assert "injected" in rec["status"]
+
+
+def test_injected_failed_status_keeps_design(small, monkeypatch):
+    p, ue, d = small
+    monkeypatch.setattr(solver_mod, "solve_problem",
+                        lambda prob, *a, **k: SolveInfo(status="infeasible", log=["injected"]))
+    new, rec = apply_block("p4", solve_p4, d, p, ue)
+    assert new is d
+    assert "infeasible" in rec["status"]
+    assert rec["info"]["stop"].startswith("solver status")
+
+
+def test_exact_ratio_units(small):
+    p, ue, d = small
+    masr, pf, ratio = exact_ratio(d, p, ue)
+    m = evaluate(d, p, ue)
+    assert math.isclose(p.B_hz * ratio / p.P_lim / 1e6, m.msee, rel_tol=1e-12)
+    assert math.isclose(pf * p.P_lim, m.afpc, rel_tol=1e-12)

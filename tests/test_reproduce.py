@@ -1,0 +1,261 @@
+"""Reproduction infrastructure: disk cache, parallel runs, figure specs, outputs.
+
+Every test uses fake schemes (monkeypatched into the registry) or the fast
+``initial`` scheme, so nothing here runs an optimiser.
+"""
+from __future__ import annotations
+
+import argparse
+import csv
+import dataclasses
+import json
+
+import numpy as np
+import pytest
+
+import thzuur_lib as tl
+from thzuur_lib import reproduce as R
+from thzuur_lib import schemes as S
+from thzuur_lib.initial import initial_design
+from thzuur_lib.metrics import evaluate
+
+
+def _fake(name, calls):
+    """A scheme that returns the initial design with a made-up 2-step history."""
+    def run(params, ue, progress=False):
+        calls.append((name, params, np.asarray(ue).tolist()))
+        r = S.run_initial(params, ue)
+        r.scheme = name
+        m = r.metrics
+        if name != "initial":  # a fake 10 % gain
+            r.metrics = dataclasses.replace(m, msee=1.1 * m.msee)
+        r.msee_history = [m.msee, 1.05 * m.msee, r.metrics.msee]
+        r.records = [{"iteration": i, "block": "p1", "msee": m.msee, "masr": m.masr,
+                      "afpc": m.afpc, "elapsed_s": 0.0, "steps": [{"x": np.float64(1.0)}]}
+                     for i in (1, 2)]
+        return r
+    return run
+
+
+@pytest.fixture
+def calls(monkeypatch):
+    log = []
+    for n in R.ALL_SCHEMES:
+        monkeypatch.setitem(S.SCHEMES, n, _fake(n, log))
+    return log
+
+
+def _strip(d):
+    """A run dict without the fields that legitimately differ between runs."""
+    d = dict(d)
+    for k in ("wall_s", "cache_hit"):
+        d.pop(k, None)
+    d["records"] = [{k: v for k, v in rec.items() if k != "elapsed_s"} for rec in d["records"]]
+    return d
+
+
+# --------------------------------------------------------------------- cache
+def test_second_call_is_a_cache_hit(calls, tmp_path):
+    p = tl.Params()
+    a = R.run_cached("msee-mi", p, "paper", cache_dir=tmp_path)
+    b = R.run_cached("msee-mi", p, "paper", cache_dir=tmp_path)
+    assert len(calls) == 1
+    assert a["cache_hit"] is False and b["cache_hit"] is True
+    assert _strip(a) == _strip(b) and a["wall_s"] == b["wall_s"]
+    assert a["scheme"] == "msee-mi" and a["drop"] == "paper"
+    assert a["msee_history"][-1] == pytest.approx(a["msee_mbit_per_joule"])
+    json.dumps(a)  # JSON-able, numpy scalars included
+    files = list((tmp_path / "msee-mi").glob("*.json"))
+    assert len(files) == 1 and files[0].stem == a["cache_key"]
+
+
+def test_cache_is_invalidated_by_params_drop_scheme_and_source(calls, tmp_path, monkeypatch):
+    p = tl.Params()
+    R.run_cached("initial", p, cache_dir=tmp_path)
+    R.run_cached("initial", p.replace(a_f=0.01), cache_dir=tmp_path)
+    assert len(calls) == 2
+    R.run_cached("initial", p, drop=3, cache_dir=tmp_path)
+    assert len(calls) == 3
+    R.run_cached("msee-seq", p, cache_dir=tmp_path)
+    assert len(calls) == 4
+    R.run_cached(R.Job("initial", p.replace(a_f=0.01)), cache_dir=tmp_path)  # cached
+    assert len(calls) == 4
+    monkeypatch.setattr(R, "source_hash", lambda: "a changed library")
+    R.run_cached("initial", p, cache_dir=tmp_path)
+    assert len(calls) == 5
+    monkeypatch.setattr(tl, "__version__", "9.9.9")
+    R.run_cached("initial", p, cache_dir=tmp_path)
+    assert len(calls) == 6
+
+
+def test_source_hash_and_default_cache_dir(monkeypatch, tmp_path):
+    h = R.source_hash()
+    assert len(h) == 64 and h == R.source_hash()
+    monkeypatch.setenv("THZUUR_CACHE", str(tmp_path / "c"))
+    assert R.default_cache_dir() == tmp_path / "c"
+    monkeypatch.delenv("THZUUR_CACHE")
+    assert R.default_cache_dir().parts[-2:] == (".cache", "thzuur")
+
+
+def test_damaged_cache_entry_is_recomputed(calls, tmp_path):
+    p = tl.Params()
+    a = R.run_cached("initial", p, cache_dir=tmp_path)
+    (tmp_path / "initial" / f"{a['cache_key']}.json").write_text("{not json")
+    b = R.run_cached("initial", p, cache_dir=tmp_path)
+    assert len(calls) == 2 and b["cache_hit"] is False
+
+
+def test_run_many_dedupes_keeps_order_and_uses_cache(calls, tmp_path):
+    p = tl.Params()
+    jobs = [R.Job("initial", p), R.Job("msee-mi", p), R.Job("initial", p), R.Job("initial", p, 1)]
+    out = R.run_many(jobs, n_jobs=1, progress=True, cache_dir=tmp_path)
+    assert [r["scheme"] for r in out] == ["initial", "msee-mi", "initial", "initial"]
+    assert out[0] is out[2] and out[3]["drop"] == 1
+    assert len(calls) == 3
+    again = R.run_many(jobs, n_jobs=1, progress=False, cache_dir=tmp_path)
+    assert len(calls) == 3 and all(r["cache_hit"] for r in again)
+
+
+# ------------------------------------------------------------------- specs
+def test_figure_specs_cover_fig2_to_fig10():
+    assert list(R.FIGURES) == [f"fig{i}" for i in range(2, 11)]
+    fig2 = {lab["scheme"] for lab, _ in R.figure_runs("fig2", "full")}
+    assert fig2 == {"msee-mi", "msee-seq", "msee-ftrj", "msee-fpow"}
+    fig3 = R.figure_runs("fig3", "full")
+    assert sorted({lab["T"] for lab, _ in fig3}) == [7.0, 10.0, 20.0]
+    assert {lab["scheme"] for lab, _ in fig3} == set(R.ALL_SCHEMES)
+    for lab, job in R.figure_runs("fig9", "full"):
+        assert job.params == tl.Params().with_network_power(lab["p_ave"])
+    for lab, job in R.figure_runs("fig10", "full"):
+        assert job.params.P_lim == lab["P_lim"]
+    mc = R.figure_runs("montecarlo", "full")
+    assert sorted({lab["seed"] for lab, _ in mc}) == list(range(10))
+    with pytest.raises(ValueError, match="unknown figure"):
+        R.figure_runs("fig11", "full")
+
+
+def test_reduced_mode_is_smaller_than_full():
+    full, red = R.MODES["full"], R.MODES["reduced"]
+    for name in ("fig3_T", "a_f", "T", "p_ave", "P_lim", "seeds"):
+        assert 2 <= len(getattr(red, name)) <= 3 < len(getattr(full, name)) or name == "fig3_T"
+        assert set(getattr(red, name)) <= set(getattr(full, name))
+    assert len(full.seeds) >= 10 and full.seeds[:10] == tuple(range(10))
+    assert {1.0, 8.0} <= set(red.p_ave) and {1.0, 8.0} <= set(full.p_ave)
+    assert len(R.all_jobs("reduced")) < len(R.all_jobs("full"))
+    assert red.base_params() == tl.Params() == full.base_params()
+
+
+@pytest.mark.parametrize("mode", ["full", "reduced", "tiny"])
+def test_every_sweep_point_has_a_feasible_initial_design(mode):
+    """T a multiple of dt, and the initial design meets C1 to C14 (P_lim included)."""
+    m = R.MODES[mode]
+    base = m.base_params()
+    checks = [base.replace(T=T) for T in set(m.T) | set(m.fig3_T)]
+    checks += [base.replace(P_lim=x) for x in m.P_lim]
+    checks += [base.with_network_power(x) for x in m.p_ave]
+    checks += [base.replace(a_f=x) for x in m.a_f]
+    for p in checks:
+        d = initial_design(p)
+        assert tl.check_constraints(d, p).feasible, p
+    afpc = evaluate(initial_design(base), base, tl.paper_drop(base)).afpc
+    assert min(m.P_lim) > max(afpc, base.P_hover)  # P_lim above hover (168.5 W) and initial AFPC
+
+
+def test_default_mode_from_environment(monkeypatch):
+    monkeypatch.delenv("THZUUR_BOOK_MODE", raising=False)
+    assert R.default_mode() == "full"
+    monkeypatch.setenv("THZUUR_BOOK_MODE", "reduced")
+    assert R.default_mode() == "reduced"
+    monkeypatch.setenv("THZUUR_BOOK_MODE", "bogus")
+    with pytest.raises(ValueError, match="unknown mode 'bogus'"):
+        R.figure_runs("fig2")
+
+
+# ----------------------------------------------------------------- outputs
+def test_reproduce_tiny_writes_every_file(calls, tmp_path):
+    out = tmp_path / "out"
+    s = R.reproduce(out, mode="tiny", progress=False, cache_dir=tmp_path / "cache")
+    n_runs = len(calls)
+    assert n_runs == s["runs"]["distinct"] == s["runs"]["computed"] == len(R.all_jobs("tiny"))
+    for i in range(2, 11):
+        assert (out / f"fig{i}.png").stat().st_size > 1000
+        rows = list(csv.reader((out / f"fig{i}.csv").open()))
+        assert rows[0][0] == "mode" and len(rows) > 1 and all(r[0] == "tiny" for r in rows[1:])
+    mc = list(csv.DictReader((out / "montecarlo.csv").open()))
+    assert {r["scheme"] for r in mc} == set(R.ALL_SCHEMES)
+    assert all(r["mode"] == "tiny" and r["n_drops"] == "2" for r in mc)
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["mode"] == "tiny"
+    assert set(summary["gain_pct_over_initial"]) == set(R.OPT_SCHEMES)
+    assert summary["gain_pct_over_initial"]["msee-mi"] == pytest.approx(10.0)  # 1.1 x initial
+    assert summary["iterations"] == {"msee-mi": 2, "msee-seq": 2, "masr-seq": 2}
+    assert set(summary["msee_mi_minus_initial_mbit_per_joule"]) == {"1", "8"}
+    assert "masr_seq_msee_mbit_per_joule" in summary and summary["paper"]["iterations"]["msee-seq"] == 29
+    # a second reproduction reads everything from the cache
+    s2 = R.reproduce(out, mode="tiny", progress=False, cache_dir=tmp_path / "cache",
+                     figures=["fig2"])
+    assert len(calls) == n_runs and s2["runs"]["computed"] == 0
+
+
+def test_cli_parser_and_errors(calls, tmp_path, capsys):
+    parser = argparse.ArgumentParser()
+    sub = parser.add_subparsers(dest="command")
+    R.add_reproduce_parser(sub)
+    args = parser.parse_args(["reproduce", "--out", str(tmp_path / "o"), "--mode", "tiny",
+                              "--no-progress", "--cache", str(tmp_path / "c"),
+                              "--figures", "fig2,fig10"])
+    assert args.func is R.cmd_reproduce and args.jobs == 1 and args.backend == "loky"
+    assert R.cmd_reproduce(args) == 0
+    assert "mode tiny" in capsys.readouterr().out
+    assert (tmp_path / "o" / "fig10.png").exists() and not (tmp_path / "o" / "fig3.png").exists()
+    bad = parser.parse_args(["reproduce", "--out", str(tmp_path / "o"), "--jobs", "0"])
+    with pytest.raises(ValueError, match="--jobs"):
+        R.cmd_reproduce(bad)
+    bad = parser.parse_args(["reproduce", "--out", str(tmp_path / "o"), "--scheduler", "tcp://x:1"])
+    with pytest.raises(ValueError, match="only used with --backend dask"):
+        R.cmd_reproduce(bad)
+
+
+def test_bad_arguments_raise_value_error(calls, tmp_path):
+    p = tl.Params()
+    job = R.Job("initial", p)
+    with pytest.raises(ValueError, match="unknown backend"):
+        R.run_many([job], backend="spark", cache_dir=tmp_path)
+    with pytest.raises(ValueError, match="only used with --backend dask"):
+        R.run_many([job], backend="loky", scheduler="tcp://127.0.0.1:8786", cache_dir=tmp_path)
+    for n in (0, -2, 1.5, True):
+        with pytest.raises(ValueError, match="n_jobs"):
+            R.run_many([job], n_jobs=n, cache_dir=tmp_path)
+    with pytest.raises(ValueError, match="unknown scheme 'nope'"):
+        R.run_many([R.Job("nope", p)], cache_dir=tmp_path)
+    with pytest.raises(ValueError, match="drop must be"):
+        R.run_cached("initial", p, drop=-1, cache_dir=tmp_path)
+    with pytest.raises(ValueError, match="needs params"):
+        R.run_cached("initial", cache_dir=tmp_path)
+    with pytest.raises(ValueError, match="unknown mode"):
+        R.reproduce(tmp_path / "o", mode="huge", cache_dir=tmp_path)
+    with pytest.raises(ValueError, match="unknown figure"):
+        R.reproduce(tmp_path / "o", mode="tiny", figures=["fig1"], cache_dir=tmp_path)
+    (tmp_path / "afile").write_text("x")
+    with pytest.raises(ValueError, match="not a directory"):
+        R.reproduce(tmp_path / "afile", mode="tiny", cache_dir=tmp_path)
+    assert calls == []
+
+
+# ---------------------------------------------------------------- backends
+def test_dask_local_cluster_matches_loky(tmp_path):
+    """The real 'initial' scheme on three drops: loky processes and a dask cluster agree."""
+    distributed = pytest.importorskip("distributed")
+    p = tl.Params().replace(K=3, dt=0.2)
+    jobs = [R.Job("initial", p, d) for d in ("paper", 0, 1)]
+    loky = R.run_many(jobs, n_jobs=2, backend="loky", progress=False, cache_dir=tmp_path / "l")
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False,
+                                  dashboard_address=None) as cluster:
+        dask = R.run_many(jobs, n_jobs=2, backend="dask", scheduler=cluster.scheduler_address,
+                          progress=False, cache_dir=tmp_path / "d")
+        again = R.run_many(jobs, backend="dask", scheduler=cluster, progress=False,
+                           cache_dir=tmp_path / "d")
+    assert [_strip(a) for a in loky] == [_strip(b) for b in dask]
+    assert not any(r["cache_hit"] for r in dask) and all(r["cache_hit"] for r in again)
+    assert [r["drop"] for r in dask] == ["paper", 0, 1]
+    assert len(list((tmp_path / "d" / "initial").glob("*.json"))) == 3

@@ -1,0 +1,413 @@
+"""Check a built HTML site in a real (headless) browser.
+
+``check_site(html_dir)`` serves ``html_dir`` on 127.0.0.1 (``http.server`` in
+a thread, free port), opens **every** ``.html`` page in headless Chromium via
+Playwright, and reports for each page:
+
+* JavaScript errors (uncaught exceptions, ``console.error`` messages);
+* math that MathJax did not typeset (a page with ``class="math"`` elements
+  must have ``mjx-container`` elements and no ``mjx-merror``);
+* images that do not load (``naturalWidth == 0`` after loading);
+* internal links that do not resolve: the target file must exist and, for
+  ``page.html#anchor`` or ``#anchor``, the anchor must be an ``id`` (or
+  ``<a name>``) in the target page.
+
+The network outside 127.0.0.1 is blocked: the site must work offline (the
+book ships its own MathJax).  Requests to other hosts are listed in the
+report as ``external`` and are not failures unless ``strict_external`` is
+set, since a reader online would fetch them (e.g. the ipywidgets embed
+script of a page with widgets).
+
+Command line::
+
+    python -m thzuur_lib.browsercheck _build/html [--chromium /usr/bin/chromium]
+
+exits 1 and lists the failures if any page fails.
+
+Needs ``playwright`` (pip) and a Chromium binary (Debian: ``apt-get install
+chromium``); Playwright's own browser download (``playwright install``) is
+not used.
+"""
+from __future__ import annotations
+
+import argparse
+import contextlib
+import functools
+import http.server
+import os
+import socket
+import sys
+import threading
+import time
+from dataclasses import dataclass, field
+from html.parser import HTMLParser
+from pathlib import Path
+from urllib.parse import unquote, urljoin, urlsplit
+
+__all__ = ["PageReport", "SiteReport", "check_site", "main", "CHROMIUM_ARGS"]
+
+CHROMIUM_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic",
+                 "--no-first-run", "--disable-background-networking",
+                 "--disable-component-update", "--disable-sync"]
+
+_SKIP_SCHEMES = ("mailto:", "javascript:", "data:", "tel:", "ftp:")
+
+
+# ------------------------------------------------------------- static parse
+class _Links(HTMLParser):
+    """Collects hrefs of <a> and the ids / names of a page."""
+
+    def __init__(self):
+        super().__init__(convert_charrefs=True)
+        self.hrefs: list[str] = []
+        self.ids: set[str] = set()
+        self.math = 0
+
+    def handle_starttag(self, tag, attrs):
+        a = dict(attrs)
+        if a.get("id"):
+            self.ids.add(a["id"])
+        if tag == "a":
+            if a.get("name"):
+                self.ids.add(a["name"])
+            if a.get("href") is not None:
+                self.hrefs.append(a["href"])
+        cls = (a.get("class") or "").split()
+        if "math" in cls:
+            self.math += 1
+
+
+@functools.lru_cache(maxsize=None)
+def _parse(path: str) -> _Links:
+    p = _Links()
+    p.feed(Path(path).read_text(encoding="utf-8", errors="replace"))
+    return p
+
+
+def _check_links(root: Path, page: Path) -> list[str]:
+    """Internal links of ``page`` that do not resolve (files and anchors)."""
+    failures = []
+    rel_page = page.relative_to(root).as_posix()
+    base = "http://site/" + rel_page
+    for href in _parse(str(page)).hrefs:
+        h = href.strip()
+        if not h or h.lower().startswith(_SKIP_SCHEMES):
+            continue
+        url = urlsplit(urljoin(base, h))
+        if url.scheme not in ("http", "https") or url.netloc != "site":
+            continue  # external link: not checked offline
+        target_rel = unquote(url.path.lstrip("/"))
+        target = root / target_rel
+        if target_rel == "" or url.path.endswith("/"):
+            target = target / "index.html"
+        try:
+            target.resolve().relative_to(root.resolve())
+        except ValueError:
+            failures.append(f"link {href!r} leaves the site directory")
+            continue
+        if not target.exists():
+            failures.append(f"link {href!r}: {target.relative_to(root).as_posix()} does not exist")
+            continue
+        frag = unquote(url.fragment)
+        if frag and target.suffix in (".html", ".htm") and frag not in _parse(str(target)).ids:
+            failures.append(f"link {href!r}: no anchor #{frag} in {target.relative_to(root).as_posix()}")
+    return failures
+
+
+# --------------------------------------------------------------- reporting
+@dataclass
+class PageReport:
+    """What went wrong on one page (empty lists when nothing did)."""
+
+    page: str
+    js_errors: list = field(default_factory=list)
+    math: list = field(default_factory=list)
+    images: list = field(default_factory=list)
+    links: list = field(default_factory=list)
+    external: list = field(default_factory=list)
+    n_math: int = 0
+    n_typeset: int = 0
+    n_images: int = 0
+    seconds: float = 0.0
+
+    @property
+    def failures(self) -> list:
+        return ([f"JS error: {e}" for e in self.js_errors] + [f"math: {e}" for e in self.math]
+                + [f"image: {e}" for e in self.images] + [f"link: {e}" for e in self.links])
+
+    @property
+    def ok(self) -> bool:
+        return not self.failures
+
+
+@dataclass
+class SiteReport:
+    """All pages of a site."""
+
+    html_dir: str
+    pages: list = field(default_factory=list)
+    strict_external: bool = False
+    seconds: float = 0.0
+
+    @property
+    def failures(self) -> list:
+        out = []
+        for p in self.pages:
+            out += [f"{p.page}: {f}" for f in p.failures]
+            if self.strict_external:
+                out += [f"{p.page}: external request {u}" for u in p.external]
+        return out
+
+    @property
+    def ok(self) -> bool:
+        return not self.failures
+
+    @property
+    def external(self) -> dict:
+        """``{url: [pages]}`` of blocked requests to other hosts."""
+        ext: dict = {}
+        for p in self.pages:
+            for u in p.external:
+                ext.setdefault(u, []).append(p.page)
+        return ext
+
+    def summary(self) -> str:
+        n_math = sum(p.n_math > 0 for p in self.pages)
+        n_img = sum(p.n_images for p in self.pages)
+        lines = [f"browser check of {self.html_dir}: {len(self.pages)} pages, "
+                 f"{n_math} with math, {n_img} images, {self.seconds:.1f} s: "
+                 + ("OK" if self.ok else f"{len(self.failures)} FAILURE(S)")]
+        lines += [f"  FAIL {f}" for f in self.failures]
+        for u, pages in sorted(self.external.items()):
+            lines.append(f"  note: blocked external request {u} ({len(pages)} page(s), "
+                         f"e.g. {pages[0]})")
+        return "\n".join(lines)
+
+    __str__ = summary
+
+
+# ------------------------------------------------------------------ server
+class _QuietHandler(http.server.SimpleHTTPRequestHandler):
+    def log_message(self, *args):  # keep test output clean
+        pass
+
+
+def _free_port() -> int:
+    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+@contextlib.contextmanager
+def _serve(directory: Path):
+    handler = functools.partial(_QuietHandler, directory=str(directory))
+    httpd = http.server.ThreadingHTTPServer(("127.0.0.1", _free_port()), handler)
+    thread = threading.Thread(target=httpd.serve_forever, daemon=True)
+    thread.start()
+    try:
+        yield f"http://127.0.0.1:{httpd.server_address[1]}/"
+    finally:
+        httpd.shutdown()
+        httpd.server_close()
+        thread.join(timeout=5)
+
+
+# ------------------------------------------------------------------ browser
+_IMAGES_JS = """
+async () => {
+  const imgs = Array.from(document.images);
+  for (const img of imgs) { img.loading = 'eager'; }
+  await Promise.all(imgs.map(img => img.complete ? null : new Promise(r => {
+      img.addEventListener('load', r, {once: true});
+      img.addEventListener('error', r, {once: true});
+      setTimeout(r, 5000); })));
+  return imgs.map(img => ({src: img.getAttribute('src') || '', ok: img.complete && img.naturalWidth > 0}));
+}
+"""
+
+_MATH_JS = """
+async (timeoutMs) => {
+  // called after the load event: deferred scripts (Sphinx loads MathJax with
+  // defer) have run, so a missing MathJax.startup after a short grace means
+  // MathJax never loaded
+  const t0 = Date.now();
+  while (!(window.MathJax && MathJax.startup && MathJax.startup.promise)) {
+    if (Date.now() - t0 > Math.min(timeoutMs, 1500)) return {loaded: false};
+    await new Promise(r => setTimeout(r, 50));
+  }
+  await Promise.race([MathJax.startup.promise, new Promise(r => setTimeout(r, timeoutMs))]);
+  const maths = Array.from(document.querySelectorAll('.math'));
+  const untyped = maths.filter(el => !el.querySelector('mjx-container') && el.tagName !== 'MJX-CONTAINER')
+                       .map(el => el.textContent.trim().slice(0, 80));
+  const errs = Array.from(document.querySelectorAll('mjx-merror'))
+                    .map(el => (el.getAttribute('data-mjx-error') || el.textContent).slice(0, 120));
+  return {loaded: true, containers: document.querySelectorAll('mjx-container').length,
+          untyped: untyped, errors: errs};
+}
+"""
+
+
+def _launch(chromium: str):
+    if not Path(chromium).exists():
+        raise FileNotFoundError(
+            f"no Chromium at {chromium}: install it (Debian/Ubuntu: `apt-get install chromium`) "
+            "or pass --chromium PATH; Playwright's own download (`playwright install`) is not used")
+    try:
+        from playwright.sync_api import sync_playwright
+    except ImportError as exc:
+        raise ImportError("the browser check needs Playwright: `pip install playwright`") from exc
+    pw = sync_playwright().start()
+    try:
+        browser = pw.chromium.launch(executable_path=chromium, args=CHROMIUM_ARGS, headless=True)
+    except Exception:
+        pw.stop()
+        raise
+    return pw, browser
+
+
+def _check_page(context, base_url: str, root: Path, page_path: Path, timeout_s: float,
+                rep: PageReport | None = None) -> PageReport:
+    rel = page_path.relative_to(root).as_posix()
+    rep = PageReport(page=rel) if rep is None else rep
+    t0 = time.perf_counter()
+    page = context.new_page()
+    local = base_url.rstrip("/")
+
+    def on_console(msg):
+        if msg.type != "error":
+            return
+        url = (msg.location or {}).get("url", "") if hasattr(msg, "location") else ""
+        if url and not url.startswith(local):
+            return  # a blocked external resource, listed under `external`
+        if "net::ERR_FAILED" in msg.text and any(u in msg.text for u in rep.external):
+            return
+        rep.js_errors.append(msg.text)
+
+    page.on("console", on_console)
+    page.on("pageerror", lambda exc: rep.js_errors.append(f"uncaught {exc}"))
+
+    def on_request_failed(req):
+        if req.url.startswith(local) and not req.url.endswith("favicon.ico"):
+            rep.js_errors.append(f"failed to load {req.url[len(local):]}: {req.failure}")
+
+    page.on("requestfailed", on_request_failed)
+    try:
+        page.goto(base_url + rel, wait_until="load", timeout=timeout_s * 1000)
+        try:
+            page.wait_for_load_state("networkidle", timeout=timeout_s * 1000)
+        except Exception:
+            pass
+        imgs = page.evaluate(_IMAGES_JS)
+        rep.n_images = len(imgs)
+        rep.images = [f"{i['src']} did not load (naturalWidth 0)" for i in imgs if not i["ok"]]
+        rep.n_math = _parse(str(page_path)).math
+        if rep.n_math:
+            res = page.evaluate(_MATH_JS, timeout_s * 1000)
+            if not res["loaded"]:
+                rep.math.append(f"{rep.n_math} math element(s) but MathJax did not load")
+            else:
+                rep.n_typeset = res["containers"]
+                if res["containers"] == 0:
+                    rep.math.append(f"{rep.n_math} math element(s) but no mjx-container: not typeset")
+                rep.math += [f"not typeset: {t!r}" for t in res["untyped"][:5]]
+                rep.math += [f"MathJax error: {e!r}" for e in res["errors"][:5]]
+        page.wait_for_timeout(50)
+    except Exception as exc:
+        rep.js_errors.append(f"could not check the page: {type(exc).__name__}: {exc}")
+    finally:
+        page.close()
+    rep.links = _check_links(root, page_path)
+    rep.seconds = time.perf_counter() - t0
+    return rep
+
+
+def check_site(html_dir, chromium: str = "/usr/bin/chromium", timeout_s: float = 30.0,
+               strict_external: bool = False, pages: list | None = None,
+               progress: bool = False) -> SiteReport:
+    """Open every ``.html`` page of ``html_dir`` in headless Chromium and check it.
+
+    Parameters
+    ----------
+    html_dir : str or Path
+        The built site (e.g. ``_build/html``).
+    chromium : str
+        Path of the Chromium executable.
+    timeout_s : float
+        Per page: load and MathJax typesetting, s.
+    strict_external : bool
+        Count blocked requests to other hosts as failures.
+    pages : list of str, optional
+        Only these pages (relative paths); default: every ``.html`` file.
+    progress : bool
+        Print one line per page.
+
+    Returns
+    -------
+    SiteReport
+        ``.ok``, ``.failures`` (list of str), ``.summary()``.
+    """
+    root = Path(html_dir).resolve()
+    if not root.is_dir():
+        raise FileNotFoundError(f"{html_dir} is not a directory")
+    _parse.cache_clear()
+    files = ([root / p for p in pages] if pages is not None else
+             sorted(p for p in root.rglob("*.html") if "_static" not in p.relative_to(root).parts))
+    report = SiteReport(html_dir=str(html_dir), strict_external=strict_external)
+    t0 = time.perf_counter()
+    pw, browser = _launch(chromium)
+    try:
+        with _serve(root) as base_url:
+            context = browser.new_context(service_workers="block")
+            local = base_url.rstrip("/")
+            current: dict = {"rep": None}
+
+            def router(route):
+                url = route.request.url
+                if url.startswith(local):
+                    route.continue_()
+                else:
+                    if current["rep"] is not None:
+                        current["rep"].external.append(url)
+                    route.abort("blockedbyclient")
+
+            context.route("**/*", router)
+            for f in files:
+                rep = PageReport(page=f.relative_to(root).as_posix())
+                current["rep"] = rep  # the router fills rep.external
+                _check_page(context, base_url, root, f, timeout_s, rep)
+                rep.external = sorted(set(rep.external))
+                report.pages.append(rep)
+                if progress:
+                    print(f"{'ok  ' if rep.ok else 'FAIL'} {rep.page} ({rep.seconds:.1f} s)",
+                          flush=True)
+            context.close()
+    finally:
+        browser.close()
+        pw.stop()
+    report.seconds = time.perf_counter() - t0
+    return report
+
+
+def main(argv: list | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m thzuur_lib.browsercheck",
+                                 description="Open every page of a built site in headless "
+                                             "Chromium: JS errors, math, images, internal links.")
+    ap.add_argument("html_dir", help="built site, e.g. _build/html")
+    ap.add_argument("--chromium", default=os.environ.get("CHROMIUM", "/usr/bin/chromium"))
+    ap.add_argument("--timeout", type=float, default=30.0, help="per page, s")
+    ap.add_argument("--strict-external", action="store_true",
+                    help="fail on requests to hosts other than 127.0.0.1")
+    ap.add_argument("-v", "--verbose", action="store_true", help="one line per page")
+    args = ap.parse_args(argv)
+    try:
+        rep = check_site(args.html_dir, chromium=args.chromium, timeout_s=args.timeout,
+                         strict_external=args.strict_external, progress=args.verbose)
+    except (FileNotFoundError, ImportError) as exc:
+        print(f"browser check: {exc}", file=sys.stderr)
+        return 2
+    print(rep.summary())
+    return 0 if rep.ok else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
