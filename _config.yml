@@ -42,6 +42,8 @@ sphinx:
   extra_extensions:
     - sphinx_proof
     - sphinx_exercise
+  local_extensions:
+    dedupe_assets: book/_ext
   config:
     nb_execution_raise_on_error: true
     nb_execution_show_tb: true

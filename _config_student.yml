@@ -46,6 +46,8 @@ sphinx:
   extra_extensions:
     - sphinx_proof
     - sphinx_exercise
+  local_extensions:
+    dedupe_assets: book/_ext
   config:
     hide_solutions: true  # student: no solutions
     nb_execution_raise_on_error: true

@@ -166,3 +166,21 @@ def test_student_config_is_the_book_config_without_solutions():
     assert student["execute"].pop("cache") == "_build/.jupyter_cache"
     assert student.pop("title") == book.pop("title") + " (student edition)"
     assert student == book
+
+
+def test_course_solutions_show_the_executed_code():
+    """In book/exercises.md, each hidden solution cell runs exactly the code its solution shows."""
+    import re
+    from pathlib import Path
+
+    text = (Path(__file__).resolve().parents[1] / "book" / "exercises.md").read_text()
+    cells = re.findall(r"# solution of (ex-course-\d+): executed here.*?\n(.*?)```\n", text, re.S)
+    assert len(cells) >= 8
+    for label, code in cells:
+        sol = text[text.index("````{solution} " + label):]
+        sol = sol[:sol.index("\n````\n") + 1]
+        shown = "\n".join(re.findall(r"```python\n(.*?)```\n", sol, re.S))
+        ran = "\n".join(ln for ln in code.splitlines() if not ln.startswith("glue("))
+        shown = "\n".join(ln for ln in shown.splitlines() if ln != "plt.show()")
+        norm = lambda t: [ln for ln in t.splitlines() if ln.strip()]  # noqa: E731
+        assert norm(ran) == norm(shown), f"{label}: the solution shows other code than it runs"

@@ -240,7 +240,10 @@ def _broken(design, name):
         z[0, 1] = 1.0  # two users in slot 0; C3 needs the spare budget of an idle slot
         pk[0, 1] = 0.0
     elif name == "C3":
-        pk[z == 1] = 0.12
+        # per-user budget (default): user 1 takes 10 of user 2's slots at peak power
+        z[20:30, 1], z[20:30, 0] = 0.0, 1.0
+        pk[20:30, 1] = 0.0
+        pk[:30, 0] = 0.4
     elif name == "C4":
         pk[0, 0] = 0.45
         pk[1:21, 0] = 0.0
@@ -264,6 +267,17 @@ def test_checker_flags_each_constraint_alone(name):
     d = tl.initial_design(P)
     rep = tl.check_constraints(_broken(d, name), P)
     assert rep.failed() == [name], str(rep)
+
+
+def test_c3_readings():
+    d = tl.initial_design(P)
+    z, pk = np.array(d.zeta), np.array(d.pk)
+    pk[z == 1] = 0.12  # every user at 0.12 W in its 20 slots: 0.024 W each, 0.12 W in all
+    d2 = d.with_(pk=pk)
+    assert tl.check_constraints(d2, P).feasible  # per-user budget 0.1 W each
+    shared = tl.check_constraints(d2, P.replace(c3_mode="sum"))
+    assert shared.failed() == ["C3"] and shared["C3"].violation == pytest.approx(0.02)
+    assert P.c3_mode == "per-user"
 
 
 def test_checker_flags_motion_constraints_alone():

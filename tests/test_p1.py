@@ -142,8 +142,10 @@ def _c1_c4(zeta, pk, params, base):
     return [c for c in C1_C4 if not rep[c].holds]
 
 
-def test_repair_tie_and_c3_excess(small):
+@pytest.mark.parametrize("c3_mode", ["per-user", "sum"])
+def test_repair_tie_and_c3_excess(small, c3_mode):
     params, _, design = small
+    params = params.replace(c3_mode=c3_mode)
     N, K = design.zeta.shape
     zt = np.zeros((N, K))
     zt[:, 0] = 0.5
@@ -155,7 +157,9 @@ def test_repair_tie_and_c3_excess(small):
     assert info["c2_slots"] == N - 1
     assert np.all(zeta.sum(axis=1) == 1) and zeta[3, 1] == 1 and zeta[0, 0] == 1
     assert info["c3_scale"] < 1.0
-    np.testing.assert_allclose(np.mean(np.sum(zeta * pk2, axis=1)), params.pk_ave, rtol=1e-9)
+    # the binding budget (the shared one, or the worst user's) ends exactly at pk_ave
+    np.testing.assert_allclose(np.max(tl.constraints.c3_average(zeta, pk2, params)),
+                               params.pk_ave, rtol=1e-9)
 
 
 _SMALL = tl.Params().replace(K=2, T=6.0, dt=0.3)
@@ -168,10 +172,12 @@ _powers = st.one_of(st.sampled_from([0.0, _SMALL.pk_max, 10.0]),
 
 @settings(max_examples=150, deadline=None)
 @given(zt=hnp.arrays(float, (_SMALL.N, _SMALL.K), elements=_shares),
-       pk=hnp.arrays(float, (_SMALL.N, _SMALL.K), elements=_powers))
-def test_round_repair_keeps_c1_to_c4(zt, pk):
-    zeta, pk2, info = p1.repair_schedule(p1.round_schedule(zt), zt, pk, _SMALL)
-    assert _c1_c4(zeta, pk2, _SMALL, _BASE) == []
+       pk=hnp.arrays(float, (_SMALL.N, _SMALL.K), elements=_powers),
+       c3_mode=st.sampled_from(["per-user", "sum"]))
+def test_round_repair_keeps_c1_to_c4(zt, pk, c3_mode):
+    params = _SMALL.replace(c3_mode=c3_mode)
+    zeta, pk2, info = p1.repair_schedule(p1.round_schedule(zt), zt, pk, params)
+    assert _c1_c4(zeta, pk2, params, _BASE) == []
     assert np.all(pk2[zeta == 0] == 0)
     assert 0 < info["c3_scale"] <= 1.0
     assert 0 <= info["slots_changed"] <= _SMALL.N

@@ -6,7 +6,7 @@ Shape convention: per slot and user ``(N, K)``; per slot ``(N,)``;
 trajectories and velocities ``(N, 2)``; users ``(K, 2)``.  Rates are in
 bps/Hz, powers in W, MSEE in Mbit/J.
 """
-from .params import Params, C13_MODES, BETA0_MODES, SPEED_OF_LIGHT
+from .params import Params, C13_MODES, C3_MODES, BETA0_MODES, SPEED_OF_LIGHT
 from .geometry import paper_drop, random_drop, user_positions, load_ue_file, check_users
 from .channel import (distance_uav_users, distance_uav_bs, thz_gain, gain_users, gain_bs,
                       normalised_gain_users, normalised_gain_bs)
@@ -23,7 +23,7 @@ from .initial import (NoCyclicPathError, circle_path, piriform_path, initial_tra
 __version__ = "0.1.0"
 
 __all__ = [
-    "Params", "C13_MODES", "BETA0_MODES", "SPEED_OF_LIGHT",
+    "Params", "C13_MODES", "C3_MODES", "BETA0_MODES", "SPEED_OF_LIGHT",
     "paper_drop", "random_drop", "user_positions", "load_ue_file", "check_users",
     "distance_uav_users", "distance_uav_bs", "thz_gain", "gain_users", "gain_bs",
     "normalised_gain_users", "normalised_gain_bs",

@@ -52,6 +52,13 @@ CHROMIUM_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic"
 
 _SKIP_SCHEMES = ("mailto:", "javascript:", "data:", "tel:", "ftp:")
 
+#: console.error messages that are known to be harmless, with the reason; they
+#: are listed as notes, not failures
+KNOWN_BENIGN = {
+    "Got invalid theme mode": "pydata-sphinx-theme logs this on a reader's first visit "
+                              "(no light/dark mode stored yet) and falls back to 'auto'",
+}
+
 
 # ------------------------------------------------------------- static parse
 class _Links(HTMLParser):
@@ -125,6 +132,7 @@ class PageReport:
     images: list = field(default_factory=list)
     links: list = field(default_factory=list)
     external: list = field(default_factory=list)
+    notes: list = field(default_factory=list)
     n_math: int = 0
     n_typeset: int = 0
     n_images: int = 0
@@ -178,6 +186,8 @@ class SiteReport:
                  f"{n_math} with math, {n_img} images, {self.seconds:.1f} s: "
                  + ("OK" if self.ok else f"{len(self.failures)} FAILURE(S)")]
         lines += [f"  FAIL {f}" for f in self.failures]
+        benign = sorted({n for p in self.pages for n in p.notes})
+        lines += [f"  note: known harmless console message {n!r}" for n in benign]
         for u, pages in sorted(self.external.items()):
             lines.append(f"  note: blocked external request {u} ({len(pages)} page(s), "
                          f"e.g. {pages[0]})")
@@ -281,6 +291,10 @@ def _check_page(context, base_url: str, root: Path, page_path: Path, timeout_s: 
             return  # a blocked external resource, listed under `external`
         if "net::ERR_FAILED" in msg.text and any(u in msg.text for u in rep.external):
             return
+        for pattern in KNOWN_BENIGN:
+            if pattern in msg.text:
+                rep.notes.append(msg.text)
+                return
         rep.js_errors.append(msg.text)
 
     page.on("console", on_console)

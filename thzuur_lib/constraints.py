@@ -6,7 +6,8 @@ positions this is ``q[1] = q[N]``, as in the paper's initial paths, where
 ``t`` runs over N points from pi/2 to 5 pi/2).  C11 links consecutive slots,
 ``q[n+1] = q[n] + v[n] dt`` for ``n = 1..N-1``, and C13 bounds
 ``||v[n+1] - v[n]||`` by ``a_max`` (as printed, ``c13_mode="per-slot"``) or by
-``a_max dt`` (``c13_mode="physical"``).
+``a_max dt`` (``c13_mode="physical"``).  C3 is one budget shared by the
+users as printed (``c3_mode="sum"``) or one per user (``c3_mode="per-user"``).
 
 Each constraint is reported with the largest violation in its own unit
 (0 when it holds) and holds when that violation is at most ``tol`` times the
@@ -22,12 +23,12 @@ from .design import Design
 from .params import Params
 from .power import flight_power
 
-__all__ = ["ConstraintResult", "FeasibilityReport", "check_constraints", "CONSTRAINTS"]
+__all__ = ["ConstraintResult", "FeasibilityReport", "check_constraints", "c3_average", "CONSTRAINTS"]
 
 CONSTRAINTS = {
     "C1": ("binary schedule zeta_k[n] in {0, 1}", ""),
     "C2": ("at most one user per slot", ""),
-    "C3": ("average user power (1/N) sum_n sum_k zeta p_k <= p_k^ave", "W"),
+    "C3": ("average user power (1/N) sum_n [sum_k] zeta p_k <= p_k^ave", "W"),
     "C4": ("0 <= p_k[n] <= p_k^max", "W"),
     "C5": ("average relay power <= p_u^ave", "W"),
     "C6": ("0 <= p_u[n] <= p_u^max", "W"),
@@ -90,6 +91,14 @@ def _pos(x) -> float:
     return float(np.max(np.maximum(x, 0.0))) if x.size else 0.0
 
 
+def c3_average(zeta, pk, params: Params):
+    """Left side of C3, W: shared budget (``c3_mode="sum"``, a scalar) or per user ((K,))."""
+    zp = np.asarray(zeta) * np.asarray(pk)
+    if params.c3_mode == "per-user":
+        return zp.mean(axis=0)
+    return float(np.mean(np.sum(zp, axis=1)))
+
+
 def check_constraints(design: Design, params: Params, tol: float = 1e-6,
                       c13_mode: str | None = None) -> FeasibilityReport:
     """Check a design against C1 to C14.
@@ -116,7 +125,7 @@ def check_constraints(design: Design, params: Params, tol: float = 1e-6,
     viol = {
         "C1": (float(np.max(np.minimum(np.abs(z), np.abs(1.0 - z)))), 1.0),
         "C2": (_pos(z.sum(axis=1) - 1.0), 1.0),
-        "C3": (_pos(np.mean(np.sum(z * pk, axis=1)) - params.pk_ave), params.pk_ave),
+        "C3": (_pos(c3_average(z, pk, params) - params.pk_ave), params.pk_ave),
         "C4": (max(_pos(-pk), _pos(pk - params.pk_max)), params.pk_max),
         "C5": (_pos(np.mean(pu) - params.pu_ave), params.pu_ave),
         "C6": (max(_pos(-pu), _pos(pu - params.pu_max)), params.pu_max),

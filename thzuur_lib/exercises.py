@@ -44,7 +44,7 @@ from .power import blade_profile_power, flight_power, induced_power, parasite_po
 from .rates import rate_bs, rate_relay, secrecy_rate
 
 __all__ = ["CheckResult", "check_flight_power", "check_secrecy_rate", "check_sca_step",
-           "check_see", "diagnose"]
+           "check_see", "diagnose", "student_config"]
 
 _RTOL = 1e-6
 
@@ -71,6 +71,8 @@ class CheckResult:
 
     def __str__(self) -> str:
         return ("PASSED: " if self.passed else "NOT YET: ") + self.message
+
+    __repr__ = __str__  # what a notebook (and myst-nb's glue) shows
 
     def _repr_html_(self) -> str:
         import html

@@ -12,6 +12,9 @@ Two choices deserve a word:
   paper's figures (MSEE of tens of Mbit/J) only come out with the table's
   value.  The default is therefore ``beta0_mode="table"`` (-71 dB);
   ``beta0_mode="formula"`` derives it from ``f``.
+* ``c3_mode``.  C3 as printed sums the users' power over k against a single
+  ``p_k^ave``; the paper's results fit one budget per user, the default
+  (``c3_mode="sum"`` gives the printed reading).
 * ``A``.  Table 1 gives the rotor disk area as 0.503 m^2 (pi r^2 = 0.5027 m^2
   rounded).  The printed ``P0 = 79.856 W`` and ``Pi = 88.63 W`` follow from
   the rounded value, so ``A`` is an input that defaults to 0.503 m^2; set
@@ -24,10 +27,11 @@ import math
 from dataclasses import dataclass, field
 from typing import Any, Mapping
 
-__all__ = ["Params", "C13_MODES", "BETA0_MODES", "SPEED_OF_LIGHT"]
+__all__ = ["Params", "C13_MODES", "C3_MODES", "BETA0_MODES", "SPEED_OF_LIGHT"]
 
 SPEED_OF_LIGHT = 299_792_458.0  # m/s
 C13_MODES = ("per-slot", "physical")
+C3_MODES = ("sum", "per-user")
 BETA0_MODES = ("table", "formula")
 
 
@@ -107,6 +111,14 @@ class Params:
         ``"per-slot"`` (default) reads C13 as printed,
         ``||v[n+1] - v[n]|| <= a_max`` (m/s per slot); ``"physical"`` uses
         ``a_max * dt``.
+    c3_mode : {"per-user", "sum"}
+        ``"per-user"`` (default) gives each user its own average-power
+        budget, ``(1/N) sum_n zeta_k[n] p_k[n] <= p_k^ave`` for every k;
+        ``"sum"`` reads C3 as printed, with a sum over k, so one budget is
+        shared by all users.  Table 1 ("p_k^ave, for all k") and the paper's
+        Fig. 6 discussion (scheduled users, except UE 5, transmit at peak
+        power, which a shared budget of a quarter of the peak forbids) point
+        to the per-user reading; the book's errata page shows the evidence.
 
     Examples
     --------
@@ -152,6 +164,7 @@ class Params:
     eps1: float = 1e-3
     eps2: float = 1e-4
     c13_mode: str = "per-slot"
+    c3_mode: str = "per-user"
 
     # ------------------------------------------------------------------ checks
     def __post_init__(self) -> None:
@@ -190,6 +203,8 @@ class Params:
             )
         if self.beta0_mode not in BETA0_MODES:
             raise ValueError(f"beta0_mode must be one of {BETA0_MODES}, got {self.beta0_mode!r}")
+        if self.c3_mode not in C3_MODES:
+            raise ValueError(f"c3_mode must be one of {C3_MODES}, got {self.c3_mode!r}")
         if self.c13_mode not in C13_MODES:
             raise ValueError(f"c13_mode must be one of {C13_MODES}, got {self.c13_mode!r}")
         dist_I = math.dist(self.q_I, self.q_b)
@@ -279,7 +294,7 @@ class Params:
         "R1": "m", "R2": "m", "K": "", "P_lim": "W", "v_max": "m/s", "a_max": "m/s^2",
         "Omega": "rad/s", "r_rotor": "m", "rho": "kg/m^3", "s": "", "A": "m^2", "d0": "",
         "delta": "", "k_i": "", "W": "N", "T": "s", "dt": "s", "eps1": "", "eps2": "",
-        "c13_mode": "", "N": "slots", "beta0": "linear", "beta0_formula": "linear",
+        "c13_mode": "", "c3_mode": "", "N": "slots", "beta0": "linear", "beta0_formula": "linear",
         "sigma2_w_hz": "W/Hz", "N0": "W", "P0": "W", "nu0": "m/s", "Pi": "W",
         "U_tip": "m/s", "P_hover": "W", "R_u": "m", "dv_max": "m/s per slot",
     }

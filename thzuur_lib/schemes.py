@@ -98,7 +98,7 @@ def finish(scheme: str, design: Design, params: Params, ue: np.ndarray, history:
 
 
 @register_scheme("initial")
-def run_initial(params: Params, ue: np.ndarray, progress: bool = False) -> RunResult:
+def run_initial(params: Params, ue: np.ndarray, progress: bool = False, **options) -> RunResult:
     """The initial feasible design of Section IV (no optimisation)."""
     t0 = time.perf_counter()
     d = initial_design(params)
@@ -106,11 +106,16 @@ def run_initial(params: Params, ue: np.ndarray, progress: bool = False) -> RunRe
     return finish("initial", d, params, ue, [m.msee], [], t0)
 
 
-def run_scheme(name: str, params: Params, ue: np.ndarray, progress: bool = False) -> RunResult:
-    """Run the scheme called ``name``; ``ValueError`` for an unknown name."""
+def run_scheme(name: str, params: Params, ue: np.ndarray, progress: bool = False,
+               **options) -> RunResult:
+    """Run the scheme called ``name``; ``ValueError`` for an unknown name.
+
+    ``options`` go to the scheme (for the optimisers: ``n_jobs``, ``start``,
+    ``eps1``, ``max_passes`` / ``max_iter``, ``block_options``).
+    """
     if name not in SCHEMES:
         raise ValueError(f"unknown scheme {name!r}; choose one of {', '.join(SCHEMES)}")
-    return SCHEMES[name](params, ue, progress=progress)
+    return SCHEMES[name](params, ue, progress=progress, **options)
 
 
 # ----------------------------------------------------------------- optimisers

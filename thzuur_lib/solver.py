@@ -8,11 +8,16 @@
    tol_gap_abs=tol_gap_rel=tol_feas=1e-7``), which often rescues
    ``optimal_inaccurate`` or numerical-error exits on badly scaled
    exponential-cone models;
-3. SCS (installed with cvxpy), a first-order conic solver.
+3. SCS (installed with cvxpy), a first-order conic solver
+   (``max_iters=5000, eps_abs=eps_rel=1e-6``: a rescue, not a precise answer).
 
-The first attempt that ends ``optimal`` (or ``optimal_inaccurate`` when no
-later attempt is better) is returned.  The caller must still treat the
-answer as a proposal: evaluate the exact objective and the constraints.
+An ``optimal`` attempt ends the chain.  An ``optimal_inaccurate`` attempt
+(Clarabel's "almost solved") ends it too when the caller gives no ``accept``
+check or when ``accept()`` approves the current variable values; otherwise
+the chain goes on, and if no later attempt is optimal the first inaccurate
+answer is restored.  Either way the caller must treat the answer as a
+proposal: evaluate the exact objective and the constraints (the blocks do,
+through :func:`thzuur_lib.blocks.apply_block`).
 """
 from __future__ import annotations
 
@@ -28,7 +33,7 @@ ATTEMPTS = (
     ("clarabel", cp.CLARABEL, {}),
     ("clarabel-robust", cp.CLARABEL, {"max_iter": 400, "static_regularization_constant": 1e-7,
                                        "tol_gap_abs": 1e-7, "tol_gap_rel": 1e-7, "tol_feas": 1e-7}),
-    ("scs", cp.SCS, {"max_iters": 20000, "eps_abs": 1e-7, "eps_rel": 1e-7}),
+    ("scs", cp.SCS, {"max_iters": 5000, "eps_abs": 1e-6, "eps_rel": 1e-6}),
 )
 
 
@@ -61,14 +66,25 @@ class SolveInfo:
         return self.status in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE)
 
 
-def solve_problem(prob: cp.Problem, attempts=ATTEMPTS) -> SolveInfo:
-    """Solve ``prob`` through the fallback chain; never raises ``SolverError``."""
+def solve_problem(prob: cp.Problem, attempts=ATTEMPTS, accept=None) -> SolveInfo:
+    """Solve ``prob`` through the fallback chain; never raises ``SolverError``.
+
+    Parameters
+    ----------
+    prob : cvxpy.Problem
+    attempts : sequence of (name, solver, options)
+        The chain, :data:`ATTEMPTS` by default.
+    accept : callable, optional
+        ``accept() -> bool`` judges an ``optimal_inaccurate`` answer from the
+        variables' current values; ``None`` accepts it.
+    """
     info = SolveInfo()
     t0 = time.perf_counter()
     for name, solver, opts in attempts:
         if solver not in cp.installed_solvers():
             info.log.append(f"{name}: not installed")
             continue
+        t_attempt = time.perf_counter()
         try:
             with warnings.catch_warnings():
                 # the status says it already; the caller records it
@@ -77,15 +93,19 @@ def solve_problem(prob: cp.Problem, attempts=ATTEMPTS) -> SolveInfo:
             status = prob.status
         except (cp.error.SolverError, ArithmeticError, ValueError) as exc:
             status = f"error: {type(exc).__name__}: {str(exc)[:120]}"
+        wall_attempt = time.perf_counter() - t_attempt
         stats = getattr(prob, "solver_stats", None)
         if stats is not None and stats.solve_time is not None:
-            info.solver_s += float(stats.solve_time)
+            # solvers differ in what they count; never more than the attempt's wall time
+            info.solver_s += min(float(stats.solve_time), wall_attempt)
         info.log.append(f"{name}: {status}")
         if status == cp.OPTIMAL:
             info.status, info.attempt = status, name
             break
         if status == cp.OPTIMAL_INACCURATE and info.status == "failed":
             info.status, info.attempt = status, name
+            if accept is None or accept():
+                break
             # keep trying for an accurate answer, but remember the variables
             info._values = {v.id: v.value for v in prob.variables()}  # type: ignore[attr-defined]
     else:

@@ -56,7 +56,7 @@ from .. import bounds
 from .. import solver as _solver
 from ..blocks import BlockProposal
 from ..channel import normalised_gain_bs, normalised_gain_users
-from ..constraints import check_constraints
+from ..constraints import c3_average, check_constraints
 from ..design import Design
 from ..metrics import evaluate
 from ..params import Params
@@ -159,7 +159,8 @@ class P1Model:
         asr = scale * cp.sum(term1 - term2_ub, axis=0)        # (K,) bps/Hz
         cons = [
             asr >= t,                                           # (cvx_p11), all k
-            cp.sum(pt) / N <= params.pk_ave,                    # (19b): C3
+            (cp.sum(pt, axis=0) / N <= params.pk_ave if params.c3_mode == "per-user"
+             else cp.sum(pt) / N <= params.pk_ave),             # (19b): C3
             pt <= params.pk_max * zt,                           # C4 with pt = p_k zt
             cp.sum(zt, axis=1) <= 1.0,                          # C2
             zt <= 1.0,                                          # (19e)
@@ -304,7 +305,7 @@ def repair_schedule(zeta: np.ndarray, zt: np.ndarray, pk: np.ndarray,
     clipped = (p < 0) | (p > params.pk_max)
     p = np.clip(p, 0.0, params.pk_max)
     # C3
-    ave = float(np.mean(np.sum(z * p, axis=1)))
+    ave = np.max(c3_average(z, p, params))  # shared budget, or the worst user's
     scale = 1.0
     if ave > params.pk_ave:
         scale = params.pk_ave / ave * (1.0 - 1e-12)
