@@ -132,9 +132,9 @@ MODES = {
     "full": ModeSpec(
         name="full", fig3_T=(7.0, 10.0, 20.0),
         a_f=(0.005, 0.01, 0.015, 0.02, 0.025),
-        T=(7.0, 8.0, 9.0, 10.0, 11.0, 12.0, 13.0, 14.0, 15.0),
-        p_ave=(1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0),
-        P_lim=(170.0, 180.0, 190.0, 200.0, 210.0, 220.0, 230.0),
+        T=(7.0, 8.0, 9.0, 10.0, 12.0, 15.0),
+        p_ave=(1.0, 2.0, 4.0, 6.0, 8.0),
+        P_lim=(170.0, 185.0, 200.0, 215.0, 230.0),
         seeds=tuple(range(10)),
         description="the paper's sweeps, Table 1 network, 10 seeded drops"),
     "reduced": ModeSpec(
@@ -253,7 +253,7 @@ def all_jobs(mode: str | None = None, figures: Iterable[str] | None = None) -> l
 
 
 # --------------------------------------------------------------------- cache
-_SOURCE_EXCLUDE = {"reproduce.py", "plotting.py", "cli.py", "__main__.py"}
+_SOURCE_EXCLUDE = {"reproduce.py", "plotting.py", "cli.py", "__main__.py", "widgets.py", "exercises.py", "browsercheck.py"}
 
 
 @functools.lru_cache(maxsize=None)
