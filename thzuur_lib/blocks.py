@@ -28,7 +28,7 @@ from .design import Design
 from .metrics import evaluate
 from .params import Params
 
-__all__ = ["BlockProposal", "apply_block", "objective_value", "OBJECTIVES"]
+__all__ = ["BlockProposal", "apply_block", "objective_value", "failed_constraints", "OBJECTIVES"]
 
 OBJECTIVES = ("msee", "masr")
 
@@ -73,10 +73,15 @@ def objective_value(design: Design, params: Params, ue: np.ndarray, objective: s
     raise ValueError(f"objective must be one of {OBJECTIVES}, got {objective!r}")
 
 
-def _check(design: Design, params: Params, objective: str):
+def failed_constraints(design: Design, params: Params, objective: str = "msee"):
+    """The feasibility part of the acceptance rule: ``(report, failed names)``.
+
+    C1 to C14 must hold, except C9 for ``objective="masr"`` (MASR-Seq ignores
+    the flight-power limit).  Every block calls this one function.
+    """
     rep = check_constraints(design, params)
     failed = rep.failed()
-    if objective == "masr":  # MASR-Seq ignores the flight-power limit C9
+    if objective == "masr":
         failed = [c for c in failed if c != "C9"]
     return rep, failed
 
@@ -122,7 +127,7 @@ def apply_block(name: str, solver_fn: Callable[..., BlockProposal], design: Desi
                      if isinstance(v, (int, float, str, bool, type(None), list))})
     try:
         value = objective_value(prop.design, params, ue, objective)
-        rep, failed = _check(prop.design, params, objective)
+        rep, failed = failed_constraints(prop.design, params, objective)
     except Exception as exc:
         rec.update(reason=f"could not evaluate proposal: {type(exc).__name__}: {exc}")
         return design, rec

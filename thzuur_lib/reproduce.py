@@ -131,12 +131,12 @@ class ModeSpec:
 MODES = {
     "full": ModeSpec(
         name="full", fig3_T=(7.0, 10.0, 20.0),
-        a_f=(0.005, 0.015, 0.025),
+        a_f=(0.005, 0.01, 0.015, 0.025),
         T=(7.0, 8.0, 9.0, 10.0, 12.0),
         p_ave=(1.0, 2.0, 4.0, 8.0),
-        P_lim=(170.0, 200.0, 230.0),
+        P_lim=(170.0, 185.0, 200.0, 230.0),
         seeds=tuple(range(10)),
-        description="the paper's sweep ranges (3 to 5 points each), Table 1 network, 10 seeded drops"),
+        description="the paper's sweep ranges (4 or 5 points each), Table 1 network, 10 seeded drops"),
     "reduced": ModeSpec(
         name="reduced", fig3_T=(7.0, 10.0), a_f=(0.005, 0.025), T=(7.0, 10.0),
         p_ave=(1.0, 8.0), P_lim=(170.0, 200.0), seeds=(0, 1, 2),

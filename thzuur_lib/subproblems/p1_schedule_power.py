@@ -54,9 +54,9 @@ import numpy as np
 
 from .. import bounds
 from .. import solver as _solver
-from ..blocks import BlockProposal
+from ..blocks import BlockProposal, failed_constraints
 from ..channel import normalised_gain_bs, normalised_gain_users
-from ..constraints import c3_average, check_constraints
+from ..constraints import c3_average
 from ..design import Design
 from ..metrics import evaluate
 from ..params import Params
@@ -328,11 +328,7 @@ def _binary_from_relaxed(design: Design, zt: np.ndarray, pt: np.ndarray, params:
 
 
 def _feasible(design: Design, params: Params, objective: str) -> bool:
-    rep = check_constraints(design, params)
-    failed = rep.failed()
-    if objective == "masr":
-        failed = [c for c in failed if c != "C9"]
-    return not failed
+    return not failed_constraints(design, params, objective)[1]
 
 
 def _value(m, objective: str) -> float:

@@ -39,9 +39,8 @@ import scipy.sparse as sp
 
 from .. import bounds
 from .. import solver as _solver
-from ..blocks import BlockProposal
+from ..blocks import BlockProposal, failed_constraints, objective_value
 from ..channel import normalised_gain_bs, normalised_gain_users
-from ..constraints import check_constraints
 from ..design import Design
 from ..metrics import evaluate
 from ..params import Params
@@ -113,12 +112,8 @@ def _project_power(x: np.ndarray, p_max: float, p_ave: float) -> np.ndarray:
 
 def _exact(design: Design, params: Params, ue, objective: str) -> tuple[float, bool]:
     """Exact objective (Mbit/J or bps/Hz) and feasibility of a design."""
-    m = evaluate(design, params, ue)
-    rep = check_constraints(design, params)
-    failed = rep.failed()
-    if objective == "masr":
-        failed = [c for c in failed if c != "C9"]
-    return (m.msee if objective == "msee" else m.masr), (not failed)
+    return (objective_value(design, params, ue, objective),
+            not failed_constraints(design, params, objective)[1])
 
 
 def _check_objective(objective: str) -> None:

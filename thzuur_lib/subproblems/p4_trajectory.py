@@ -85,13 +85,11 @@ import numpy as np
 
 from .. import bounds as _b
 from .. import solver as _solver
-from ..blocks import BlockProposal
+from ..blocks import BlockProposal, failed_constraints
 from ..channel import distance_uav_bs, distance_uav_users
-from ..constraints import check_constraints
 from ..design import Design
 from ..metrics import evaluate
 from ..params import Params
-from ..power import flight_power
 
 __all__ = ["solve_p4", "build_p45_model", "P45Model", "exact_ratio", "P4_ATTEMPTS"]
 
@@ -420,8 +418,7 @@ def _project(design: Design, q: np.ndarray, v: np.ndarray, params: Params,
         va = v * alpha
         va[:-1] = (qa[1:] - qa[:-1]) / params.dt
         cand = design.with_(q=qa, v=va)
-        rep = check_constraints(cand, params)
-        failed = [c for c in rep.failed() if not (objective == "masr" and c == "C9")]
+        rep, failed = failed_constraints(cand, params, objective)
         if not failed:
             return cand
     return None
