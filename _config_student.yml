@@ -9,6 +9,13 @@ only_build_toc_files: true
 exclude_patterns: [_build, _build_student, "**.ipynb_checkpoints", "**/README.md", README.md, .github, .pytest_cache, .hypothesis, .cache, benchmarks, tests, "*.egg-info", venv, .venv]
 
 execute:
+  # No stale page: jupyter-cache keys a page on its code only, and Sphinx
+  # re-reads only changed pages, so alone neither `cache` nor `force` re-runs
+  # a page after a change to thzuur_lib.  book/_ext/library_hash.py adds the
+  # library's source hash to both keys (a config value and a hidden cell), so
+  # such a change re-executes every chapter, while prose edits and the student
+  # edition still reuse the cache (`force` would re-run every page re-read).
+  # Shown by tests/test_fresh_pages.py.
   execute_notebooks: cache
   cache: _build/.jupyter_cache  # student: reuse the main build's executions
   timeout: 1800
@@ -27,15 +34,16 @@ parse:
 bibtex_bibfiles:
   - book/references.bib
 
+# No repository is named here: book/_ext/repo_links.py adds the repository
+# button and the Binder/Colab launch buttons only when THZUUR_REPO_URL is set
+# at build time (THZUUR_REPO_URL=https://github.com/OWNER/NAME jupyter-book build .).
 repository:
-  url: https://github.com/thzuur/thzuur-book
+  url: ""
   path_to_book: ""
   branch: main
 
 launch_buttons:
   notebook_interface: jupyterlab
-  binderhub_url: https://mybinder.org
-  colab_url: https://colab.research.google.com
 
 html:
   use_download_button: true
@@ -48,6 +56,9 @@ sphinx:
     - sphinx_exercise
   local_extensions:
     dedupe_assets: book/_ext
+    repo_links: book/_ext           # repository / launch buttons from THZUUR_REPO_URL
+    notebook_downloads: book/_ext   # an .ipynb of each chapter in the download menu
+    library_hash: book/_ext         # re-execute every chapter after a change to thzuur_lib
   config:
     hide_solutions: true  # student: no solutions
     nb_execution_raise_on_error: true
@@ -57,6 +68,12 @@ sphinx:
     # offline MathJax 3 (npm mathjax@3.2.2, see book/_static/mathjax/README.md)
     html_static_path: [book/_static]
     mathjax_path: mathjax/tex-chtml.js
+    # offline widgets: RequireJS + @jupyter-widgets/html-manager from _static
+    # (see book/_static/widgets/README.md) instead of myst-nb's CDN defaults
+    nb_ipywidgets_js:
+      widgets/require.js: {}
+      widgets/widgets-config.js: {}
+      widgets/embed-amd.js: {}
     mathjax3_config:
       tex:
         macros:

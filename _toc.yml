@@ -20,11 +20,18 @@ parts:
   - caption: Algorithms and results
     chapters:
       - file: book/algorithms
+      - file: book/complexity
       - file: book/results
   - caption: Explore and practise
     chapters:
       - file: book/explore
       - file: book/exercises
+  - caption: For instructors
+    chapters:
+      - file: book/course
+      - file: book/notation
+      - file: book/glossary
   - caption: Back matter
     chapters:
+      - file: book/equation_map
       - file: book/references

@@ -1,11 +1,22 @@
-"""Time every scheme on the paper's drop at the default setup.
+"""Time every scheme, and compare the current code with the code at a git ref.
 
-Prints, per scheme: wall time, iterations, the time inside the solver and its
-share of the wall time, final MSEE and gain over the initial design; then the
-speed-up of MSEE-MI's parallel step (n_jobs=2 against n_jobs=1) and the
-machine.  Run from the repository root:
+Each code version runs in its own fresh Python process (one after the other,
+never side by side, so the two cores are not shared between them).  The child
+process imports ``thzuur_lib`` from its own source tree, counts every convex
+solve (calls of ``cvxpy.Problem.solve``) and returns the designs; the parent
+re-evaluates every design with the *current* library's exact formulas and
+constraint checker, so both versions are judged by the same rules.
 
-    python benchmarks/bench_schemes.py [--schemes msee-fpow,msee-ftrj,...] [--json OUT]
+Run from the repository root:
+
+    python benchmarks/bench_schemes.py                       # current code, paper drop
+    python benchmarks/bench_schemes.py --against base-issue9 # current vs a ref, same run
+    python benchmarks/bench_schemes.py --against REF --seeds 0-9 --json OUT.json
+
+``--against REF`` checks REF out into a temporary ``git worktree`` (removed
+afterwards).  ``--seeds 0-9`` adds seeded random drops to the paper drop.
+``--ref-json FILE`` reuses the reference half of an earlier ``--json`` output
+instead of running REF again (the file records the ref and its commit).
 """
 from __future__ import annotations
 
@@ -14,10 +25,45 @@ import datetime
 import json
 import os
 import platform
+import subprocess
 import sys
+import tempfile
 import time
+from pathlib import Path
 
+ROOT = Path(__file__).resolve().parents[1]
+SCHEMES = "msee-fpow,msee-ftrj,msee-seq,msee-mi,masr-seq"
+
+# The child: runs in a fresh interpreter with ``sys.path[0]`` = the source tree to time.
+CHILD = r"""
+import json, sys, time
+src, spec, result_file = sys.argv[1], json.loads(sys.argv[2]), sys.argv[3]
+sys.path.insert(0, src)
+import cvxpy as cp
+count = {"n": 0}
+_solve = cp.Problem.solve
+def counting_solve(self, *a, **k):
+    count["n"] += 1
+    return _solve(self, *a, **k)
+cp.Problem.solve = counting_solve
 import thzuur_lib as tl
+assert tl.__file__.startswith(src), (tl.__file__, src)
+params = tl.Params()
+out = []
+for drop in spec["drops"]:
+    ue = tl.paper_drop(params) if drop == "paper" else tl.random_drop(params, int(drop))
+    for name in spec["schemes"]:
+        count["n"] = 0
+        t0 = time.perf_counter()
+        res = tl.run_scheme(name, params, ue)
+        wall = time.perf_counter() - t0
+        out.append({"drop": drop, "scheme": name, "wall_s": wall, "solves": count["n"],
+                    "iterations": len(res.msee_history) - 1,
+                    "design": res.design.to_dict(), "ue": [list(map(float, u)) for u in ue]})
+        print(json.dumps({"progress": f"{drop} {name} {wall:.1f} s"}), file=sys.stderr, flush=True)
+with open(result_file, "w") as fh:
+    json.dump(out, fh)
+"""
 
 
 def machine() -> dict:
@@ -27,59 +73,193 @@ def machine() -> dict:
             mem = round(int(fh.readline().split()[1]) / 2 ** 20, 1)
     except OSError:
         pass
+    try:
+        load = os.getloadavg()[0]
+    except OSError:
+        load = None
     return {"date": datetime.date.today().isoformat(), "python": platform.python_version(),
             "platform": platform.platform(), "cpus": os.cpu_count(), "mem_gib": mem,
-            "thzuur_lib": tl.__version__}
+            "load_1min_at_start": load}
 
 
-def solver_seconds(res) -> float:
-    return sum(s.get("solver_s", 0.0) for r in res.records for s in r.get("steps", []))
+def git(*args, cwd=ROOT) -> str:
+    return subprocess.run(["git", *args], cwd=cwd, check=True, capture_output=True,
+                          text=True).stdout.strip()
+
+
+def run_tree(src: Path, schemes: list, drops: list, label: str) -> list:
+    """Run ``schemes`` on ``drops`` with the library found in ``src``; one child process."""
+    spec = json.dumps({"schemes": schemes, "drops": drops})
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
+    print(f"== {label}: {src}", flush=True)
+    fd, result_file = tempfile.mkstemp(prefix="thzuur-bench-", suffix=".json")
+    os.close(fd)
+    proc = subprocess.Popen([sys.executable, "-c", CHILD, str(src), spec, result_file],
+                            cwd=str(src), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                            text=True, env=env)
+    err_lines = []
+    for line in proc.stderr:
+        try:
+            print(f"   {label}: {json.loads(line)['progress']}", flush=True)
+        except (ValueError, KeyError, TypeError):
+            err_lines.append(line)
+    if proc.wait() != 0:
+        sys.exit(f"{label} failed:\n{''.join(err_lines)[-3000:]}")
+    rows = json.loads(Path(result_file).read_text())
+    os.unlink(result_file)
+    return rows
+
+
+def judge(rows: list) -> list:
+    """Exact metrics and C1-C14 of every returned design, with the current library."""
+    import numpy as np
+    import thzuur_lib as tl
+    params = tl.Params()
+    for r in rows:
+        d = tl.Design.from_dict(r.pop("design"))
+        ue = np.asarray(r["ue"])
+        m = tl.evaluate(d, params, ue)
+        rep = tl.check_constraints(d, params)
+        r.update(msee=m.msee, masr=m.masr, afpc=m.afpc, feasible=bool(rep.feasible),
+                 failed=rep.failed())
+    return rows
+
+
+def parse_seeds(text: str | None) -> list:
+    if not text:
+        return []
+    out = []
+    for part in text.split(","):
+        if "-" in part:
+            a, b = part.split("-")
+            out += list(range(int(a), int(b) + 1))
+        else:
+            out.append(int(part))
+    return out
+
+
+def table(cur: list, ref: list | None, schemes: list, drops: list) -> dict:
+    key = lambda r: (str(r["drop"]), r["scheme"])  # noqa: E731
+    c = {key(r): r for r in cur}
+    f = {key(r): r for r in ref} if ref else {}
+    summary = {"per_scheme": {}, "worst": {}}
+    head = f"{'drop':>6} {'scheme':>10} | {'wall s':>7} {'solves':>6} {'MSEE':>8} {'MASR':>6}"
+    if ref:
+        head += f" | {'ref s':>7} {'solves':>6} {'MSEE':>8} {'MASR':>6} | {'speed-up':>8} {'value %':>8}"
+    print(head)
+    print("-" * len(head))
+    ratios = []
+    for drop in map(str, drops):
+        for s in schemes:
+            r = c[(drop, s)]
+            line = (f"{drop:>6} {s:>10} | {r['wall_s']:7.2f} {r['solves']:6d} {r['msee']:8.3f} "
+                    f"{r['masr']:6.3f}")
+            if not r["feasible"]:
+                line += f" INFEASIBLE {r['failed']}"
+            if ref:
+                b = f[(drop, s)]
+                # the value each scheme optimises: MASR for masr-seq, MSEE otherwise
+                val = (lambda x: x["masr"]) if s == "masr-seq" else (lambda x: x["msee"])
+                pct = 100 * val(r) / val(b)
+                ratios.append((pct, drop, s))
+                line += (f" | {b['wall_s']:7.2f} {b['solves']:6d} {b['msee']:8.3f} {b['masr']:6.3f}"
+                         f" | {b['wall_s'] / r['wall_s']:7.2f}x {pct:8.2f}")
+            print(line)
+    for s in schemes:
+        rs = [c[(str(d), s)] for d in drops]
+        ent = {"current_total_s": sum(r["wall_s"] for r in rs),
+               "current_worst_s": max(r["wall_s"] for r in rs),
+               "current_solves": sum(r["solves"] for r in rs),
+               "all_feasible": all(r["feasible"] for r in rs)}
+        if ref:
+            bs = [f[(str(d), s)] for d in drops]
+            ent.update(ref_total_s=sum(b["wall_s"] for b in bs),
+                       ref_worst_s=max(b["wall_s"] for b in bs),
+                       ref_solves=sum(b["solves"] for b in bs))
+        summary["per_scheme"][s] = ent
+    print()
+    for drop in map(str, drops):
+        tot = sum(c[(drop, s)]["wall_s"] for s in schemes)
+        line = f"drop {drop:>6}: all schemes {tot:6.1f} s"
+        if ref:
+            btot = sum(f[(drop, s)]["wall_s"] for s in schemes)
+            line += f" (ref {btot:6.1f} s, speed-up {btot / tot:.2f}x)"
+        print(line)
+    worst = max(cur, key=lambda r: r["wall_s"])
+    summary["worst"] = {"drop": worst["drop"], "scheme": worst["scheme"], "wall_s": worst["wall_s"]}
+    print(f"worst single run (current): {worst['scheme']} on drop {worst['drop']}: {worst['wall_s']:.2f} s")
+    if ref:
+        bworst = max(ref, key=lambda r: r["wall_s"])
+        print(f"worst single run (ref):     {bworst['scheme']} on drop {bworst['drop']}: {bworst['wall_s']:.2f} s")
+        low = min(ratios)
+        summary["lowest_value_pct"] = {"pct": low[0], "drop": low[1], "scheme": low[2]}
+        print(f"lowest current/ref value: {low[0]:.2f} % ({low[2]} on drop {low[1]})")
+        tot_c = sum(r["wall_s"] for r in cur)
+        tot_b = sum(r["wall_s"] for r in ref)
+        sol_c = sum(r["solves"] for r in cur)
+        sol_b = sum(r["solves"] for r in ref)
+        summary.update(total_current_s=tot_c, total_ref_s=tot_b, speedup=tot_b / tot_c,
+                       solves_current=sol_c, solves_ref=sol_b)
+        print(f"everything: current {tot_c:.1f} s / {sol_c} solves, ref {tot_b:.1f} s / {sol_b} "
+              f"solves: speed-up {tot_b / tot_c:.2f}x, {sol_b / max(sol_c, 1):.2f}x fewer solves")
+    print(f"all current designs feasible (C1-C14): {all(r['feasible'] for r in cur)}")
+    if ref:
+        print(f"all ref designs feasible (C1-C14):     {all(r['feasible'] for r in ref)}")
+    return summary
 
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--schemes", default="msee-fpow,msee-ftrj,msee-seq,msee-mi,masr-seq")
-    ap.add_argument("--json", default=None)
-    ap.add_argument("--no-speedup", action="store_true", help="skip the n_jobs=2 MSEE-MI run")
+    ap.add_argument("--schemes", default=SCHEMES)
+    ap.add_argument("--against", default=None, metavar="REF", help="git ref to compare with")
+    ap.add_argument("--seeds", default=None, help="also seeded drops, e.g. 0-9 or 0,3,5")
+    ap.add_argument("--no-paper", action="store_true", help="leave the paper drop out")
+    ap.add_argument("--ref-json", default=None, help="reuse the ref results of an earlier --json")
+    ap.add_argument("--ref-only", action="store_true",
+                    help="run only REF (to save its results for a later --ref-json)")
+    ap.add_argument("--json", default=None, metavar="OUT")
     args = ap.parse_args(argv)
-    params = tl.Params()
-    ue = tl.paper_drop(params)
-    init = tl.run_scheme("initial", params, ue)
-    rows = []
-    t_all = time.perf_counter()
-    for name in args.schemes.split(","):
-        res = tl.run_scheme(name, params, ue)
-        s = solver_seconds(res)
-        rows.append({"scheme": name, "wall_s": res.wall_s, "iterations": len(res.msee_history) - 1,
-                     "solver_s": s, "solver_share": s / res.wall_s if res.wall_s else 0.0,
-                     "msee": res.metrics.msee, "masr": res.metrics.masr, "afpc": res.metrics.afpc,
-                     "gain_pct": 100 * (res.metrics.msee / init.metrics.msee - 1),
-                     "feasible": res.report.feasible})
-        r = rows[-1]
-        print(f"{name:>10}: wall {r['wall_s']:7.1f} s, {r['iterations']:3d} it, solver "
-              f"{r['solver_s']:6.1f} s ({100 * r['solver_share']:4.1f} %), MSEE {r['msee']:.3f} "
-              f"Mbit/J ({r['gain_pct']:+.1f} %), feasible {r['feasible']}", flush=True)
-    total = time.perf_counter() - t_all
-    print(f"all schemes: {total:.1f} s; initial MSEE {init.metrics.msee:.3f} Mbit/J")
-    out = {"machine": machine(), "initial_msee": init.metrics.msee, "schemes": rows,
-           "total_s": total}
-    if not args.no_speedup:
-        t = {}
-        for n_jobs in (1, 2):
-            t0 = time.perf_counter()
-            res = tl.run_scheme("msee-mi", params, ue, n_jobs=n_jobs)
-            t[n_jobs] = (time.perf_counter() - t0, len(res.msee_history) - 1, res.metrics.msee)
-        per_it = {k: v[0] / max(v[1], 1) for k, v in t.items()}
-        out["mi_speedup"] = {"n_jobs_1_s": t[1][0], "n_jobs_2_s": t[2][0],
-                             "per_iteration_1_s": per_it[1], "per_iteration_2_s": per_it[2],
-                             "speedup_per_iteration": per_it[1] / per_it[2],
-                             "same_msee": abs(t[1][2] - t[2][2]) < 1e-9}
-        print(f"MSEE-MI parallel step: {per_it[1]:.2f} s/it with 1 process, {per_it[2]:.2f} s/it "
-              f"with 2 (speed-up {per_it[1] / per_it[2]:.2f}x), same MSEE: {out['mi_speedup']['same_msee']}")
-    print("machine:", json.dumps(out["machine"]))
+    schemes = [s.strip() for s in args.schemes.split(",") if s.strip()]
+    drops = ([] if args.no_paper else ["paper"]) + parse_seeds(args.seeds)
+    if not drops:
+        ap.error("no drop to run: give --seeds or drop --no-paper")
     if args.json:
-        with open(args.json, "w") as fh:
-            json.dump(out, fh, indent=1)
+        Path(args.json).resolve().parent.mkdir(parents=True, exist_ok=True)
+    info = {"machine": machine(), "head": git("rev-parse", "HEAD"),
+            "dirty": bool(git("status", "--porcelain", "--untracked-files=no")),
+            "schemes": schemes, "drops": drops}
+    ref_rows = None
+    if args.ref_json:
+        old = json.loads(Path(args.ref_json).read_text())
+        ref_rows = old["ref"]
+        info.update(ref=old["info"]["ref"], ref_commit=old["info"]["ref_commit"], ref_reused=args.ref_json)
+        if args.against and git("rev-parse", args.against) != info["ref_commit"]:
+            sys.exit(f"--ref-json holds {info['ref_commit']}, not {args.against}")
+        want = {(str(d), s) for d in drops for s in schemes}
+        have = {(str(r["drop"]), r["scheme"]) for r in ref_rows}
+        if not want <= have:
+            sys.exit(f"--ref-json lacks {sorted(want - have)[:5]} ...")
+        ref_rows = [r for r in ref_rows if (str(r["drop"]), r["scheme"]) in want]
+    elif args.against:
+        info.update(ref=args.against, ref_commit=git("rev-parse", args.against))
+        tmp = Path(tempfile.mkdtemp(prefix="thzuur-ref-"))
+        wt = tmp / "tree"
+        git("worktree", "add", "--detach", str(wt), args.against)
+        try:
+            ref_rows = judge(run_tree(wt, schemes, drops, f"ref {args.against}"))
+        finally:
+            git("worktree", "remove", "--force", str(wt))
+    if args.ref_only:
+        if ref_rows is None:
+            ap.error("--ref-only needs --against")
+        Path(args.json or "ref.json").write_text(json.dumps({"info": info, "ref": ref_rows}, indent=1))
+        return 0
+    cur_rows = judge(run_tree(ROOT, schemes, drops, "current"))
+    print(f"machine: {json.dumps(info['machine'])}")
+    summary = table(cur_rows, ref_rows, schemes, drops)
+    if args.json:
+        Path(args.json).write_text(json.dumps({"info": info, "summary": summary,
+                                               "current": cur_rows, "ref": ref_rows}, indent=1))
     return 0
 
 

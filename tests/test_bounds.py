@@ -72,7 +72,7 @@ def test_z1_remark_identity(x, y, a, b):
 @SET
 @given(pos, pos)
 def test_xlnyx_xlnxy_identities(x, y):
-    """Eqs. (xlnyx), (xlnxy) of the Remark after (P1.2)."""
+    """Eqs. (27), (28) of the Remark after (P1.2)."""
     lhs1 = x * np.log1p(y / x)
     rhs1 = -rel_entr(x, x + y)
     assert close(lhs1, rhs1, EPS_TIGHT)
@@ -311,7 +311,7 @@ def test_flight_power_ub_printed_coef2_fails():
 @given(st.floats(0.05, 2.0), speed, st.floats(0, 2 * np.pi),
        st.floats(0.05, 2.0), speed, st.floats(0, 2 * np.pi))
 def test_induced_lin_lhs_lower_bound(mu, V, a1, mu0, V0, a2):
-    """(prop_cvx): the tangent is <= mu^2 + ||v||^2/nu0^2, equal at (mu0, v0)."""
+    """(42): the tangent is <= mu^2 + ||v||^2/nu0^2, equal at (mu0, v0)."""
     v = np.array([[V * np.cos(a1), V * np.sin(a1)]])
     v0 = np.array([[V0 * np.cos(a2), V0 * np.sin(a2)]])
     lhs = mu ** 2 + V ** 2 / P.nu0 ** 2

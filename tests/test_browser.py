@@ -1,8 +1,9 @@
 """The browser check (thzuur_lib.browsercheck) on a tiny two-page site.
 
 Needs Chromium at /usr/bin/chromium (Debian: ``apt-get install chromium``)
-and ``pip install playwright``; without them these tests FAIL (on purpose:
-CI installs both).
+and ``pip install playwright``; without them these tests are skipped with one
+line saying so (tests/conftest.py), unless THZUUR_REQUIRE_BROWSER=1 (set by
+.ci/run), which makes them fail: CI never skips them.
 """
 from __future__ import annotations
 
@@ -16,8 +17,10 @@ import pytest
 
 from thzuur_lib import browsercheck as bc
 
-CHROMIUM = "/usr/bin/chromium"
+pytestmark = pytest.mark.browser  # skipped without Chromium, see conftest.py
+
 MATHJAX = Path(__file__).resolve().parents[1] / "book" / "_static" / "mathjax"
+WIDGETS = MATHJAX.parent / "widgets"  # RequireJS + @jupyter-widgets/html-manager, offline
 
 # a 2x2 red PNG
 PNG = base64.b64decode(
@@ -36,17 +39,6 @@ PAGE = """<!DOCTYPE html>
 <a href="https://example.org/">external (not checked)</a></p>
 </body></html>
 """
-
-
-def _require_browser():
-    if not Path(CHROMIUM).exists():
-        pytest.fail(f"Chromium is missing at {CHROMIUM}: install it (`apt-get install chromium`); "
-                    "the browser check needs it", pytrace=False)
-    try:
-        import playwright  # noqa: F401
-    except ImportError:
-        pytest.fail("playwright is missing: `pip install playwright` (no `playwright install` "
-                    "needed: the system Chromium is used)", pytrace=False)
 
 
 def make_site(root: Path, img: str = "_images/red.png", link: str = "b.html#section-2") -> Path:
@@ -77,13 +69,45 @@ def make_bad_pages(site: Path) -> None:
     (site / "bad_js.html").write_text(js.replace("</body>", "<script>undefinedFn();</script></body>"))
 
 
+WIDGET_PAGE = """<!DOCTYPE html>
+<html><head><meta charset="utf-8"><title>Widgets</title>
+<script type="application/vnd.jupyter.widget-state+json">{state}</script>
+<script src="_static/{folder}/require.js"></script>
+<script src="_static/{folder}/widgets-config.js"></script>
+<script src="_static/{folder}/embed-amd.js"></script>
+</head><body><h1 id="top">Widgets</h1>
+<div><script type="application/vnd.jupyter.widget-view+json">{view}</script></div>
+</body></html>
+"""
+
+
+def make_widget_pages(site: Path) -> None:
+    """widgets.html (the book's offline widget manager), and two faulty pages:
+    bad_widgets.html (no manager) and bad_external.html (asks another host)."""
+    import json
+
+    import ipywidgets as w
+    from ipywidgets.embed import embed_data
+
+    shutil.copytree(WIDGETS, site / "_static" / "widgets")
+    data = embed_data(views=[w.VBox([w.FloatSlider(value=0.3, description="a_f"),
+                                     w.HTML("<b>MSEE = 1.0 Mbit/J</b>")])])
+    state, view = json.dumps(data["manager_state"]), json.dumps(data["view_specs"][0])
+    (site / "widgets.html").write_text(WIDGET_PAGE.format(state=state, view=view, folder="widgets"))
+    (site / "bad_widgets.html").write_text(WIDGET_PAGE.format(state=state, view=view,
+                                                              folder="no-widgets"))
+    ext = PAGE.format(title="External", img="_images/red.png", link="a.html#top")
+    (site / "bad_external.html").write_text(
+        ext.replace("</head>", '<script src="https://cdn.example.org/lib.js"></script></head>'))
+
+
 @pytest.fixture(scope="module")
-def site_report(tmp_path_factory):
+def site_report(tmp_path_factory, chromium):
     """One browser run over the good and the bad pages (a browser launch is slow)."""
-    _require_browser()
     site = make_site(tmp_path_factory.mktemp("site"))
     make_bad_pages(site)
-    return bc.check_site(site, chromium=CHROMIUM, timeout_s=20)
+    make_widget_pages(site)
+    return bc.check_site(site, chromium=chromium, timeout_s=20)
 
 
 def _subset(rep: bc.SiteReport, pages) -> bc.SiteReport:
@@ -92,7 +116,8 @@ def _subset(rep: bc.SiteReport, pages) -> bc.SiteReport:
 
 def test_every_page_is_opened(site_report):
     assert sorted(p.page for p in site_report.pages) == sorted(
-        ["a.html", "b.html", "bad_img.html", "bad_link.html", "bad_anchor.html", "bad_js.html"])
+        ["a.html", "b.html", "bad_img.html", "bad_link.html", "bad_anchor.html", "bad_js.html",
+         "widgets.html", "bad_widgets.html", "bad_external.html"])
     assert not site_report.ok
 
 
@@ -129,14 +154,36 @@ def test_js_error_and_untypeset_math_fail(site_report):
     assert "no-mathjax/tex-chtml.js" in fails  # the failed local request is named
 
 
-def test_cli_exit_codes(tmp_path):
-    _require_browser()
+def test_offline_widgets_render(site_report):
+    rep = _subset(site_report, ["widgets.html"])
+    assert rep.ok, rep.summary()
+    (page,) = rep.pages
+    assert page.n_widgets == 1 and page.n_widgets_rendered == 1
+    assert page.external == [] and not page.js_errors
+
+
+def test_unrendered_widgets_fail(site_report):
+    rep = _subset(site_report, ["bad_widgets.html"])
+    assert any("1 of 1 stored widget view(s) not rendered" in f for f in rep.failures), rep.summary()
+
+
+def test_outside_request_is_blocked_and_fails(site_report):
+    rep = _subset(site_report, ["bad_external.html"])
+    assert rep.failures == ["bad_external.html: external request https://cdn.example.org/lib.js "
+                            "(blocked: the site must work offline)"], rep.summary()
+    assert rep.external == {"https://cdn.example.org/lib.js": ["bad_external.html"]}
+    lenient = bc.SiteReport(html_dir=rep.html_dir, pages=rep.pages, strict_external=False)
+    assert lenient.ok and "note: blocked external request" in lenient.summary()
+
+
+def test_cli_exit_codes(tmp_path, chromium):
     out = subprocess.run([sys.executable, "-m", "thzuur_lib.browsercheck", str(tmp_path / "nope")],
                          capture_output=True, text=True, timeout=60)
     assert out.returncode == 2 and "not a directory" in out.stderr
     site = make_site(tmp_path / "site", img="_images/missing.png")
     (site / "b.html").unlink()
-    out = subprocess.run([sys.executable, "-m", "thzuur_lib.browsercheck", str(site)],
+    out = subprocess.run([sys.executable, "-m", "thzuur_lib.browsercheck", str(site),
+                          "--chromium", chromium],
                          capture_output=True, text=True, timeout=120)
     assert out.returncode == 1, out.stdout + out.stderr
     assert "missing.png" in out.stdout and "b.html does not exist" in out.stdout

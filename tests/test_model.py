@@ -105,8 +105,10 @@ def test_seeded_drop_known_value():
 def test_explicit_users_are_checked():
     good = [[25, 0], [0, 25], [-25, 0], [0, -25], [21, 0]]
     assert tl.user_positions(P, coords=good).shape == (5, 2)
-    with pytest.raises(ValueError, match="outside"):
+    with pytest.warns(UserWarning, match="outside the drop ring"):  # accepted (issue 14)
         tl.user_positions(P, coords=[[5, 0]] + good[1:])
+    with pytest.raises(ValueError, match="underflows"):
+        tl.user_positions(P, coords=[[1e6, 0]] + good[1:])
     with pytest.raises(ValueError, match="K = 5"):
         tl.user_positions(P, coords=good[:3])
     with pytest.raises(ValueError, match="shape"):
@@ -357,8 +359,9 @@ def test_cli_malformed_ue_file(tmp_path, capsys):
     assert rc == 2 and "not valid JSON" in err
     out = tmp_path / "out.json"
     out.write_text(json.dumps({"ue": [[1, 1], [0, 25], [-25, 0], [0, -25], [21, 0]]}))
-    rc, _, err = run_cli(["run", "--scheme", "initial", "--ue-file", str(out)], capsys)
-    assert rc == 2 and "outside" in err
+    rc, _, err = run_cli(["run", "--scheme", "initial", "--ue-file", str(out), "--no-progress"],
+                         capsys)
+    assert rc == 0 and "warning:" in err and "outside the drop ring" in err  # accepted (issue 14)
 
 
 def test_cli_argparse_errors_exit_2(capsys):

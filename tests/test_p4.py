@@ -49,7 +49,7 @@ def test_model_is_dcp_and_dpp(small):
 
 
 def test_model_rate_is_tight_at_expansion_point(small):
-    """At the expansion point the left side of (45c) equals the exact ASR without (.)^+."""
+    """At the expansion point the left side of (48c) equals the exact ASR without (.)^+."""
     p, ue, d = small
     model = build_p45_model(d, p, ue)
     sl = _exact_slacks(model, d.q, d.v, p, ue)
@@ -64,10 +64,10 @@ def test_model_rate_is_tight_at_expansion_point(small):
 
 
 def test_model_rate_is_a_lower_bound_nearby(small):
-    """(45c) is a restriction: at perturbed positions the model rate <= the exact rate.
+    """(48c) is a restriction: at perturbed positions the model rate <= the exact rate.
 
     The slacks are set to the best values the model allows at ``q``: r, w exact,
-    u = sqrt(dist_sq_lin), s = f43_lb(u) / kappa (the tightest (45d)).
+    u = sqrt(dist_sq_lin), s = f43_lb(u) / kappa (the tightest (48d)).
     """
     p, ue, d = small
     model = build_p45_model(d, p, ue)                 # expansion point d.q (constants)

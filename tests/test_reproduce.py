@@ -101,7 +101,8 @@ def test_damaged_cache_entry_is_recomputed(calls, tmp_path):
     p = tl.Params()
     a = R.run_cached("initial", p, cache_dir=tmp_path)
     (tmp_path / "initial" / f"{a['cache_key']}.json").write_text("{not json")
-    b = R.run_cached("initial", p, cache_dir=tmp_path)
+    with pytest.warns(R.CacheCorruptionWarning):  # reported (more in test_faults.py)
+        b = R.run_cached("initial", p, cache_dir=tmp_path)
     assert len(calls) == 2 and b["cache_hit"] is False
 
 

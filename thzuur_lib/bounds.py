@@ -39,7 +39,7 @@ except ImportError:  # pragma: no cover
 from .params import Params
 
 __all__ = [
-    "z1", "z1_cvx", "z1_hessian", "z2", "z2_cvx", "z2_grad", "z2_hessian", "f1_ub", "f1_ub_printed",
+    "z1", "z1_cvx", "z1_cvx_epigraph", "z1_hessian", "z2", "z2_cvx", "z2_grad", "z2_hessian", "f1_ub", "f1_ub_printed",
     "f2", "f2_cvx", "f2_tangent", "f2_grad", "f3", "jam",
     "f41", "f41_lb", "f42", "f42_cvx", "f42_lb", "f43", "f43_lb", "f43_grad",
     "f44", "f44_cvx", "f44_lb",
@@ -121,6 +121,43 @@ def z1_cvx(x, y, a, b):
             + _mul(-1.0 / (a * b), cp.rel_entr(w, u)))
 
 
+def z1_cvx_epigraph(x, y, one_plus_a, b, k1, k2):
+    """The identity of :func:`z1_cvx` in epigraph form, for parametrised (DPP) models.
+
+    ``Z1 = -k1 E_rel(u, w) - k2 E_rel(w, u)`` with ``u = y + b x``,
+    ``w = (1 + a) y + b x``, ``k1 = (1 + a)/(a b)``, ``k2 = 1/(a b)``.  The two
+    relative entropies become slack variables ``s1 >= E_rel(u, w)`` and
+    ``s2 >= E_rel(w, u)``, so the constants may be ``cp.Parameter`` objects:
+    a coefficient times a slack, and parameters times variables inside
+    ``rel_entr``, are both DPP, whereas ``k1 * rel_entr(u, w)`` with ``b`` a
+    parameter is not.  Maximising anything increasing in the returned
+    expression drives the slacks down to the entropies, so the form is exact.
+    Where ``a = 0`` (no relay power in the slot, Term I is 0) pass
+    ``one_plus_a = 1`` and ``k1 = k2 = 0``: the expression is then 0 and no
+    division by ``a b`` occurs.
+
+    Parameters
+    ----------
+    x, y : cvxpy.Expression
+        Variables (elementwise, shape ``S``).
+    one_plus_a, b, k1, k2 : array_like or cvxpy.Parameter
+        ``1 + a``, ``b`` (positive), ``k1, k2`` (nonnegative), broadcastable to ``S``.
+
+    Returns
+    -------
+    expr : cvxpy.Expression
+        Affine in the slacks, equal to Z1 at the optimum (concave hypograph).
+    constraints : list of cvxpy.Constraint
+    slacks : tuple of two cvxpy.Variable
+    """
+    s1 = cp.Variable(x.shape, name="z1_s1")
+    s2 = cp.Variable(x.shape, name="z1_s2")
+    u = y + cp.multiply(b, x)
+    w = cp.multiply(one_plus_a, y) + cp.multiply(b, x)
+    cons = [cp.rel_entr(u, w) <= s1, cp.rel_entr(w, u) <= s2]
+    return -cp.multiply(k1, s1) - cp.multiply(k2, s2), cons, (s1, s2)
+
+
 def z2(x, y, c):
     """Lemma 1, Z2(x, y; c) = x ln(1 + c y / x), jointly concave (perspective).
 
@@ -132,7 +169,7 @@ def z2(x, y, c):
 
 
 def z2_cvx(x, y, c):
-    """Eq. (xlnyx) of the Remark after (P1.2): Z2 = -E_rel(x, x + c y).
+    """Eq. (27) of the Remark after (P1.2): Z2 = -E_rel(x, x + c y).
 
     Parameters
     ----------
@@ -193,7 +230,7 @@ def f1_ub(x, y, x0, y0, c):
 
 
 def f1_ub_printed(x, y, x0, y0, c):
-    """Lemma 1, Eq. (Z2_approx) exactly as printed (constant ``x0 (1 + c y0/x0)``).
+    """Lemma 1, Eq. (23) exactly as printed (constant ``x0 (1 + c y0/x0)``).
 
     Kept only to show that it is not tight (errata item 1); do not use.
     """
@@ -214,7 +251,7 @@ def f2(x, a, b, c, d):
 
 
 def f2_cvx(x, a, b, c, d):
-    """Lemma 2, Eq. (reform_cvxdcp): ``ln(1 + a/c - (a d - b c)/(c^2 x + c d))``.
+    """Lemma 2, Eq. (30): ``ln(1 + a/c - (a d - b c)/(c^2 x + c d))``.
 
     DCP-concave when ``a d - b c >= 0`` (``cp.log`` of an affine minus a
     nonnegative multiple of ``cp.inv_pos``).
@@ -398,11 +435,11 @@ def induced_mu(speed, nu0):
 
 
 def induced_lin_lhs(mu, v, mu0, v0, nu0):
-    """Eq. (prop_cvx): tangent of ``mu^2 + ||v||^2/nu0^2`` at ``(mu0, v0)``.
+    """Eq. (42): tangent of ``mu^2 + ||v||^2/nu0^2`` at ``(mu0, v0)``.
 
     ``-mu0^2 + 2 mu0 mu + (-||v0||^2 + 2 <v0, v>) / nu0^2`` (the paper writes
     ``v_0`` for ``nu_0``).  A global lower bound of the convex LHS of
-    (prop_ncvx), so ``induced_lin_lhs >= 1/mu^2`` implies (prop_ncvx).
+    (40e), so ``induced_lin_lhs >= 1/mu^2`` implies (40e).
 
     Parameters
     ----------
@@ -430,7 +467,7 @@ def flight_power_ub(v, mu, params: Params, coef: float = 3.0):
 
     With the corrected ``coef = 3`` (as in Eq. (11)) this equals P_f at
     ``mu = induced_mu(V)`` and exceeds it for any larger mu, i.e. for every mu
-    feasible for (prop_ncvx).  The paper prints ``coef = 2`` (errata item 3).
+    feasible for (40e).  The paper prints ``coef = 2`` (errata item 3).
 
     Parameters
     ----------

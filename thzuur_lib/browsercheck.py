@@ -10,13 +10,14 @@ Playwright, and reports for each page:
 * images that do not load (``naturalWidth == 0`` after loading);
 * internal links that do not resolve: the target file must exist and, for
   ``page.html#anchor`` or ``#anchor``, the anchor must be an ``id`` (or
-  ``<a name>``) in the target page.
-
-The network outside 127.0.0.1 is blocked: the site must work offline (the
-book ships its own MathJax).  Requests to other hosts are listed in the
-report as ``external`` and are not failures unless ``strict_external`` is
-set, since a reader online would fetch them (e.g. the ipywidgets embed
-script of a page with widgets).
+  ``<a name>``) in the target page;
+* stored ipywidgets views that the widget manager did not render (a page
+  with ``application/vnd.jupyter.widget-view+json`` scripts must get a
+  rendered ``.widget-subarea`` for each);
+* requests to any host other than the local server, on every page: they are
+  blocked (the site must work offline: the book ships its own MathJax and its
+  own widget manager) and each is a failure (``external``).
+  ``strict_external=False`` (``--allow-external``) lists them as notes only.
 
 Command line::
 
@@ -52,6 +53,8 @@ CHROMIUM_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic"
 
 _SKIP_SCHEMES = ("mailto:", "javascript:", "data:", "tel:", "ftp:")
 
+_WIDGET_VIEW = "application/vnd.jupyter.widget-view+json"
+
 #: console.error messages that are known to be harmless, with the reason; they
 #: are listed as notes, not failures
 KNOWN_BENIGN = {
@@ -69,6 +72,7 @@ class _Links(HTMLParser):
         self.hrefs: list[str] = []
         self.ids: set[str] = set()
         self.math = 0
+        self.widget_views = 0
 
     def handle_starttag(self, tag, attrs):
         a = dict(attrs)
@@ -82,6 +86,8 @@ class _Links(HTMLParser):
         cls = (a.get("class") or "").split()
         if "math" in cls:
             self.math += 1
+        if tag == "script" and a.get("type") == _WIDGET_VIEW:
+            self.widget_views += 1
 
 
 @functools.lru_cache(maxsize=None)
@@ -131,17 +137,21 @@ class PageReport:
     math: list = field(default_factory=list)
     images: list = field(default_factory=list)
     links: list = field(default_factory=list)
+    widgets: list = field(default_factory=list)
     external: list = field(default_factory=list)
     notes: list = field(default_factory=list)
     n_math: int = 0
     n_typeset: int = 0
     n_images: int = 0
+    n_widgets: int = 0
+    n_widgets_rendered: int = 0
     seconds: float = 0.0
 
     @property
     def failures(self) -> list:
         return ([f"JS error: {e}" for e in self.js_errors] + [f"math: {e}" for e in self.math]
-                + [f"image: {e}" for e in self.images] + [f"link: {e}" for e in self.links])
+                + [f"image: {e}" for e in self.images] + [f"link: {e}" for e in self.links]
+                + [f"widgets: {e}" for e in self.widgets])
 
     @property
     def ok(self) -> bool:
@@ -154,7 +164,7 @@ class SiteReport:
 
     html_dir: str
     pages: list = field(default_factory=list)
-    strict_external: bool = False
+    strict_external: bool = True
     seconds: float = 0.0
 
     @property
@@ -163,7 +173,8 @@ class SiteReport:
         for p in self.pages:
             out += [f"{p.page}: {f}" for f in p.failures]
             if self.strict_external:
-                out += [f"{p.page}: external request {u}" for u in p.external]
+                out += [f"{p.page}: external request {u} (blocked: the site must work offline)"
+                        for u in p.external]
         return out
 
     @property
@@ -182,15 +193,19 @@ class SiteReport:
     def summary(self) -> str:
         n_math = sum(p.n_math > 0 for p in self.pages)
         n_img = sum(p.n_images for p in self.pages)
+        n_wid = sum(p.n_widgets for p in self.pages)
+        n_ext = sum(len(p.external) for p in self.pages)
         lines = [f"browser check of {self.html_dir}: {len(self.pages)} pages, "
-                 f"{n_math} with math, {n_img} images, {self.seconds:.1f} s: "
+                 f"{n_math} with math, {n_img} images, {n_wid} widget views, "
+                 f"{n_ext} outside request(s), {self.seconds:.1f} s: "
                  + ("OK" if self.ok else f"{len(self.failures)} FAILURE(S)")]
         lines += [f"  FAIL {f}" for f in self.failures]
         benign = sorted({n for p in self.pages for n in p.notes})
         lines += [f"  note: known harmless console message {n!r}" for n in benign]
-        for u, pages in sorted(self.external.items()):
-            lines.append(f"  note: blocked external request {u} ({len(pages)} page(s), "
-                         f"e.g. {pages[0]})")
+        if not self.strict_external:
+            for u, pages in sorted(self.external.items()):
+                lines.append(f"  note: blocked external request {u} ({len(pages)} page(s), "
+                             f"e.g. {pages[0]})")
         return "\n".join(lines)
 
     __str__ = summary
@@ -253,6 +268,30 @@ async (timeoutMs) => {
                     .map(el => (el.getAttribute('data-mjx-error') || el.textContent).slice(0, 120));
   return {loaded: true, containers: document.querySelectorAll('mjx-container').length,
           untyped: untyped, errors: errs};
+}
+"""
+
+
+_WIDGETS_JS = """
+async ([timeoutMs, mime]) => {
+  // @jupyter-widgets/html-manager renders each stored view (a <script> of
+  // type widget-view+json) into a div.widget-subarea inserted before it,
+  // after the window's load event
+  const t0 = Date.now();
+  const count = () => {
+    const views = Array.from(document.querySelectorAll(`script[type="${mime}"]`));
+    const done = views.filter(v => {
+      const prev = v.previousElementSibling;
+      return prev && prev.classList.contains('widget-subarea') && prev.querySelector('.jupyter-widgets');
+    });
+    return {views: views.length, rendered: done.length};
+  };
+  let c = count();
+  while (c.rendered < c.views && Date.now() - t0 < timeoutMs) {
+    await new Promise(r => setTimeout(r, 100));
+    c = count();
+  }
+  return c;
 }
 """
 
@@ -325,6 +364,12 @@ def _check_page(context, base_url: str, root: Path, page_path: Path, timeout_s: 
                     rep.math.append(f"{rep.n_math} math element(s) but no mjx-container: not typeset")
                 rep.math += [f"not typeset: {t!r}" for t in res["untyped"][:5]]
                 rep.math += [f"MathJax error: {e!r}" for e in res["errors"][:5]]
+        if _parse(str(page_path)).widget_views:
+            res = page.evaluate(_WIDGETS_JS, [min(timeout_s, 5) * 1000, _WIDGET_VIEW])
+            rep.n_widgets, rep.n_widgets_rendered = res["views"], res["rendered"]
+            if res["rendered"] < res["views"]:
+                rep.widgets.append(f"{res['views'] - res['rendered']} of {res['views']} stored "
+                                   "widget view(s) not rendered (is the widget manager loaded?)")
         page.wait_for_timeout(50)
     except Exception as exc:
         rep.js_errors.append(f"could not check the page: {type(exc).__name__}: {exc}")
@@ -336,7 +381,7 @@ def _check_page(context, base_url: str, root: Path, page_path: Path, timeout_s: 
 
 
 def check_site(html_dir, chromium: str = "/usr/bin/chromium", timeout_s: float = 30.0,
-               strict_external: bool = False, pages: list | None = None,
+               strict_external: bool = True, pages: list | None = None,
                progress: bool = False) -> SiteReport:
     """Open every ``.html`` page of ``html_dir`` in headless Chromium and check it.
 
@@ -349,7 +394,8 @@ def check_site(html_dir, chromium: str = "/usr/bin/chromium", timeout_s: float =
     timeout_s : float
         Per page: load and MathJax typesetting, s.
     strict_external : bool
-        Count blocked requests to other hosts as failures.
+        Count blocked requests to other hosts as failures (the default);
+        ``False`` lists them as notes.
     pages : list of str, optional
         Only these pages (relative paths); default: every ``.html`` file.
     progress : bool
@@ -405,17 +451,21 @@ def check_site(html_dir, chromium: str = "/usr/bin/chromium", timeout_s: float =
 def main(argv: list | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m thzuur_lib.browsercheck",
                                  description="Open every page of a built site in headless "
-                                             "Chromium: JS errors, math, images, internal links.")
+                                             "Chromium: JS errors, math, images, internal links, "
+                                             "widgets, requests outside the site.")
     ap.add_argument("html_dir", help="built site, e.g. _build/html")
     ap.add_argument("--chromium", default=os.environ.get("CHROMIUM", "/usr/bin/chromium"))
     ap.add_argument("--timeout", type=float, default=30.0, help="per page, s")
+    ap.add_argument("--allow-external", action="store_true",
+                    help="list requests to hosts other than the local server as notes "
+                         "(default: each one is a failure)")
     ap.add_argument("--strict-external", action="store_true",
-                    help="fail on requests to hosts other than 127.0.0.1")
+                    help=argparse.SUPPRESS)  # the default now; kept for old command lines
     ap.add_argument("-v", "--verbose", action="store_true", help="one line per page")
     args = ap.parse_args(argv)
     try:
         rep = check_site(args.html_dir, chromium=args.chromium, timeout_s=args.timeout,
-                         strict_external=args.strict_external, progress=args.verbose)
+                         strict_external=not args.allow_external, progress=args.verbose)
     except (FileNotFoundError, ImportError) as exc:
         print(f"browser check: {exc}", file=sys.stderr)
         return 2

@@ -1,12 +1,19 @@
-"""Command line: ``python -m thzuur_lib {params,run,reproduce} ...``.
+"""Command line: ``python -m thzuur_lib {params,run,reproduce,stress} ...``.
 
-Bad input exits with status 2 and a one-line message on stderr.
+Bad input exits with status 2 and a one-line message on stderr, before any
+computation: output paths are checked first (:func:`check_output_file`,
+:func:`check_output_dir`).  Warnings about accepted input (users outside
+the drop ring) are printed as one ``warning:`` line each.
 """
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
+import tempfile
+import warnings
+from pathlib import Path
 
 import numpy as np
 
@@ -14,7 +21,58 @@ from . import schemes as _schemes
 from .geometry import load_ue_file, user_positions
 from .params import Params
 
-__all__ = ["main", "build_parser"]
+__all__ = ["main", "build_parser", "check_output_file", "check_output_dir"]
+
+PROG = "python -m thzuur_lib"
+
+
+def _probe_writable(folder: Path, what: str) -> None:
+    try:
+        fd, name = tempfile.mkstemp(prefix=".thzuur-probe-", dir=folder)
+    except OSError as exc:
+        raise ValueError(f"{what}: cannot write in {folder} ({exc.strerror or exc})") from None
+    os.close(fd)
+    os.unlink(name)
+
+
+def check_output_file(path, flag: str = "--json") -> Path:
+    """Check, before any computation, that a result file can be written at ``path``.
+
+    The folder must exist and be writable, and ``path`` must not be a
+    folder; ``ValueError`` (one line) otherwise.  Nothing is created.
+    """
+    p = Path(path)
+    what = f"{flag} {path}"
+    if str(path).strip() == "":
+        raise ValueError(f"{flag} needs a file name")
+    if p.is_dir():
+        raise ValueError(f"{what} is a directory; give a file name")
+    parent = p.parent if str(p.parent) else Path(".")
+    if not parent.exists():
+        raise ValueError(f"{what}: the folder {parent} does not exist")
+    if not parent.is_dir():
+        raise ValueError(f"{what}: {parent} is not a folder")
+    if p.exists() and not os.access(p, os.W_OK):
+        raise ValueError(f"{what}: the file exists and is not writable")
+    _probe_writable(parent, what)
+    return p
+
+
+def check_output_dir(path, flag: str = "--out") -> Path:
+    """Create the output folder ``path`` (parents too) and check it is writable,
+    before any computation; ``ValueError`` (one line) if it cannot be."""
+    p = Path(path)
+    what = f"{flag} {path}"
+    if str(path).strip() == "":
+        raise ValueError(f"{flag} needs a folder name")
+    if p.exists() and not p.is_dir():
+        raise ValueError(f"{what} exists and is not a directory")
+    try:
+        p.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise ValueError(f"{what}: cannot create the folder ({exc.strerror or exc})") from None
+    _probe_writable(p, what)
+    return p
 
 
 class _Parser(argparse.ArgumentParser):
@@ -59,6 +117,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     from .reproduce import add_reproduce_parser
     add_reproduce_parser(sub)
+    from .stress import add_stress_parser
+    add_stress_parser(sub)
     return p
 
 
@@ -84,14 +144,32 @@ def _print_result(res) -> None:
     print("  " + str(res.report).replace("\n", "\n  "))
 
 
-def _cmd_run(args) -> int:
-    params = _params_from(args)
+def _users_for_run(args, params: Params):
+    """``(params, ue)`` from ``--drop`` / ``--seed`` / ``--ue-file``.
+
+    With ``--ue-file`` and no ``--set K=...``, K is the number of users in
+    the file; with both, they must agree.
+    """
     if args.drop is not None and args.drop != "paper":
         raise ValueError(f"unknown drop {args.drop!r}; the only named drop is 'paper'")
-    if args.ue_file is not None:
-        ue = user_positions(params, coords=load_ue_file(args.ue_file))
+    if args.ue_file is None:
+        return params, user_positions(params, drop="paper", seed=args.seed)
+    coords = load_ue_file(args.ue_file)
+    n = int(coords.shape[0])
+    if "K" in _parse_sets(args.set):
+        if n != params.K:
+            raise ValueError(f"--ue-file {args.ue_file} has {n} user(s) but --set K={params.K}; "
+                             f"drop --set K (K is then taken from the file) or make them agree")
     else:
-        ue = user_positions(params, drop="paper", seed=args.seed)
+        params = params.replace(K=n)
+    return params, user_positions(params, coords=coords)
+
+
+def _cmd_run(args) -> int:
+    if args.json_out is not None:
+        check_output_file(args.json_out, "--json")
+    params = _params_from(args)
+    params, ue = _users_for_run(args, params)
     names = _schemes.scheme_names() if args.scheme == "all" else [args.scheme]
     for n in names:
         if n not in _schemes.SCHEMES:
@@ -111,16 +189,33 @@ def _cmd_run(args) -> int:
     return 0 if all(r.report.feasible for r in results) else 1
 
 
+def _one_line_warning(message, category, filename, lineno, file=None, line=None):
+    text = " ".join(str(message).split())
+    print(f"{PROG}: warning: {text}", file=sys.stderr if file is None else file)
+
+
 def main(argv=None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
-    try:
-        if args.command == "params":
-            return _cmd_params(args)
-        if args.command == "reproduce":
-            from .reproduce import cmd_reproduce
-            return cmd_reproduce(args)
-        return _cmd_run(args)
-    except ValueError as exc:  # includes NoCyclicPathError
-        print(f"{parser.prog}: error: {exc}", file=sys.stderr)
-        return 2
+    with warnings.catch_warnings():  # restores the filters and showwarning on exit
+        warnings.simplefilter("default")
+        warnings.showwarning = _one_line_warning  # accepted-input warnings: one line each
+        try:
+            if args.command == "params":
+                return _cmd_params(args)
+            if args.command == "reproduce":
+                from .reproduce import cmd_reproduce
+                return cmd_reproduce(args)
+            if args.command == "stress":
+                from .stress import cmd_stress
+                return cmd_stress(args)
+            return _cmd_run(args)
+        except ValueError as exc:  # includes NoCyclicPathError
+            msg = " ".join(str(exc).split())
+            print(f"{parser.prog}: error: {msg}", file=sys.stderr)
+            return 2
+        except KeyboardInterrupt:
+            kept = ("; finished runs are kept in the cache, run it again to resume"
+                    if args.command == "reproduce" else "")
+            print(f"{parser.prog}: interrupted{kept}", file=sys.stderr)
+            return 130

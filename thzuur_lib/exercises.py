@@ -461,7 +461,7 @@ def _see_case(rng):
 
 def check_see(student_fn: Callable, n_cases: int = 4, seed: int = 3,
               verbose: bool = True) -> CheckResult:
-    """Check ``student_fn(design, params, ue) -> SEE_k`` (Mbit/J, shape ``(K,)``), Eq. (15).
+    """Check ``student_fn(design, params, ue) -> SEE_k`` (Mbit/J, shape ``(K,)``), Eq. (20).
 
     ``SEE_k = B ASR_k / mean_n P_f[n] / 1e6`` with the ASR in bps/Hz; the
     reference is :func:`thzuur_lib.see`.
@@ -491,7 +491,7 @@ def check_see(student_fn: Callable, n_cases: int = 4, seed: int = 3,
         why = diagnose(got, ref, extra=extra)
         if why:
             return _fail(f"SEE is wrong: {why}", case, verbose)
-    return _pass(f"SEE matches Eq. (15) (B ASR_k / mean P_f / 1e6, Mbit/J) on {n_cases} random "
+    return _pass(f"SEE matches Eq. (20) (B ASR_k / mean P_f / 1e6, Mbit/J) on {n_cases} random "
                  "designs", verbose)
 
 

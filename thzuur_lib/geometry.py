@@ -10,20 +10,30 @@ Three ways to place them:
   angle 0, next to the start point q_I = (25, 0).
 * ``seed=S``: uniform in area over the annulus, from ``numpy.random.default_rng(S)``
   (PCG64, identical on every machine).
-* ``coords``: explicit coordinates in metres, checked against the annulus.
+* ``coords``: explicit coordinates in metres.  Users outside the annulus
+  are accepted with a :class:`UsersOutsideRingWarning`: the model (Eq. (1),
+  a UAV at altitude H > 0) is defined for any finite ground position.  They
+  are refused only when the THz gain to them underflows to 0 somewhere in
+  the flying region (a user so far away that no rate exists).
 """
 from __future__ import annotations
 
 import json
+import warnings
 from pathlib import Path
 
 import numpy as np
 
 from .params import Params
 
-__all__ = ["paper_drop", "random_drop", "user_positions", "load_ue_file", "check_users"]
+__all__ = ["paper_drop", "random_drop", "user_positions", "load_ue_file", "check_users",
+           "UsersOutsideRingWarning"]
 
 _TOL = 1e-9
+
+
+class UsersOutsideRingWarning(UserWarning):
+    """Explicit users lie outside the drop ring R1 <= r <= R2 (accepted)."""
 
 
 def paper_drop(params: Params) -> np.ndarray:
@@ -50,7 +60,10 @@ def check_users(params: Params, ue) -> np.ndarray:
     """Validate explicit user coordinates; return them as ``(K, 2)`` floats.
 
     Raises ``ValueError`` if the shape is not ``(K, 2)`` with ``K == params.K``,
-    a value is not finite, or a user lies outside ``R1 <= r <= R2``.
+    a value is not finite, or a user is so far from the flying region that
+    the THz gain of Eq. (1) underflows to 0 (the rates are then undefined).
+    A user outside the drop ring ``R1 <= r <= R2`` is accepted with one
+    :class:`UsersOutsideRingWarning` naming the users concerned.
     """
     arr = np.asarray(ue, dtype=float)
     if arr.ndim != 2 or arr.shape[1] != 2 or arr.shape[0] < 1:
@@ -62,13 +75,25 @@ def check_users(params: Params, ue) -> np.ndarray:
     if not np.all(np.isfinite(arr)):
         raise ValueError("user coordinates must be finite numbers (m)")
     r = np.linalg.norm(arr - np.asarray(params.q_b), axis=1)
+    # farthest the UAV can be from each user inside C14's disc of radius R2
+    d_far = np.sqrt((r + params.R2) ** 2 + params.H ** 2)
+    with np.errstate(under="ignore", over="ignore"):
+        g_far = params.beta0 * np.exp(-params.a_f * d_far) / d_far ** 2 / params.N0
+    dead = np.flatnonzero(~(np.isfinite(g_far) & (g_far > 0)))
+    if dead.size:
+        k = int(dead[0])
+        raise ValueError(
+            f"user {k + 1} at {arr[k].tolist()} m is {r[k]:.4g} m from the BS: the THz gain to it "
+            f"underflows to 0 (a_f = {params.a_f} 1/m), so the model has no rate for it"
+        )
     bad = np.flatnonzero((r < params.R1 - _TOL) | (r > params.R2 + _TOL))
     if bad.size:
-        k = int(bad[0])
-        raise ValueError(
-            f"user {k + 1} at {arr[k].tolist()} m is {r[k]:.3f} m from the BS, outside the "
-            f"users' region R1 = {params.R1} m <= r <= R2 = {params.R2} m"
-        )
+        which = ", ".join(f"user {k + 1} at {r[k]:.3f} m" for k in bad[:5])
+        more = "" if bad.size <= 5 else f" and {bad.size - 5} more"
+        warnings.warn(
+            f"{bad.size} user(s) outside the drop ring R1 = {params.R1} m <= r <= R2 = "
+            f"{params.R2} m ({which}{more} from the BS); accepted, the model is defined there",
+            UsersOutsideRingWarning, stacklevel=3)
     return arr
 
 

@@ -1,4 +1,4 @@
-"""Exact performance of a design: ASR, SEE (Eq. (15)), MSEE, MASR, AFPC.
+"""Exact performance of a design: ASR, SEE (Eq. (20)), MSEE, MASR, AFPC.
 
 Everything here uses the paper's formulas directly (no convex model).  Rates
 are per Hz (bps/Hz); the MSEE is reported in Mbit/J,
@@ -26,11 +26,11 @@ class Metrics:
     Attributes
     ----------
     asr : (K,) array, bps/Hz
-        Average secrecy rate of each user, Eq. (14) divided by B.
+        Average secrecy rate of each user, Eq. (19) divided by B.
     afpc : float, W
         Average flight power (1/N) sum P_f[n].
     see : (K,) array, Mbit/J
-        Secrecy energy efficiency of each user, Eq. (15).
+        Secrecy energy efficiency of each user, Eq. (20).
     msee : float, Mbit/J
         min_k SEE_k.
     masr : float, bps/Hz
@@ -50,7 +50,7 @@ class Metrics:
 
 
 def asr(design: Design, params: Params, ue: np.ndarray) -> np.ndarray:
-    """ASR of each user, bps/Hz, shape ``(K,)`` (Eq. (14) / B)."""
+    """ASR of each user, bps/Hz, shape ``(K,)`` (Eq. (19) / B)."""
     g_ku = normalised_gain_users(design.q, ue, params)
     g_bu = normalised_gain_bs(design.q, params)
     return average_secrecy_rate(design.zeta, design.pk, design.pu, design.pb, g_ku, g_bu)
@@ -62,7 +62,7 @@ def afpc(design: Design, params: Params) -> float:
 
 
 def see(design: Design, params: Params, ue: np.ndarray) -> np.ndarray:
-    """Eq. (15): SEE of each user, Mbit/J: B ASR_k / mean(P_f) / 1e6."""
+    """Eq. (20): SEE of each user, Mbit/J: B ASR_k / mean(P_f) / 1e6."""
     return params.B_hz * asr(design, params, ue) / afpc(design, params) / 1e6
 
 

@@ -12,7 +12,7 @@ __all__ = ["snr_bs", "snr_relay", "rate_bs", "rate_relay", "secrecy_rate", "aver
 
 
 def snr_bs(pk, pu, pb, g_ku, g_bu):
-    """End-to-end SNR of the AF link at the BS (inside the log of R_b^k[n]).
+    """End-to-end SNR of the AF link at the BS (inside the log of R_b^k[n], Eq. (17)).
 
     ``pk g_ku pu g_bu / ((pu + pb) g_bu + pk g_ku + 1)``.
 
@@ -32,7 +32,7 @@ def snr_bs(pk, pu, pb, g_ku, g_bu):
 
 
 def snr_relay(pk, pb, g_ku, g_bu):
-    """Wiretap SNR at the untrusted relay (inside the log of Eq. (13)).
+    """Wiretap SNR at the untrusted relay (inside the log of Eq. (18)).
 
     ``pk g_ku / (pb g_bu + 1)``: the BS's jamming lowers it.
     """
@@ -43,12 +43,12 @@ def snr_relay(pk, pb, g_ku, g_bu):
 
 
 def rate_bs(zeta, pk, pu, pb, g_ku, g_bu):
-    """R_b^k[n] / B = zeta_k[n] log2(1 + SNR_b), bps/Hz, shape ``(N, K)``."""
+    """R_b^k[n] / B of Eq. (17) = zeta_k[n] log2(1 + SNR_b), bps/Hz, shape ``(N, K)``."""
     return np.asarray(zeta, dtype=float) * np.log2(1.0 + snr_bs(pk, pu, pb, g_ku, g_bu))
 
 
 def rate_relay(zeta, pk, pb, g_ku, g_bu):
-    """R_u^k[n] / B of Eq. (13) = zeta_k[n] log2(1 + SNR_u), bps/Hz, ``(N, K)``."""
+    """R_u^k[n] / B of Eq. (18) = zeta_k[n] log2(1 + SNR_u), bps/Hz, ``(N, K)``."""
     return np.asarray(zeta, dtype=float) * np.log2(1.0 + snr_relay(pk, pb, g_ku, g_bu))
 
 
@@ -62,5 +62,5 @@ def secrecy_rate(zeta, pk, pu, pb, g_ku, g_bu):
 
 
 def average_secrecy_rate(zeta, pk, pu, pb, g_ku, g_bu):
-    """Eq. (14): ASR of each user, (1/N) sum_n 1/2 (R_b - R_u)^+, bps/Hz, ``(K,)``."""
+    """Eq. (19): ASR of each user, (1/N) sum_n 1/2 (R_b - R_u)^+, bps/Hz, ``(K,)``."""
     return secrecy_rate(zeta, pk, pu, pb, g_ku, g_bu).mean(axis=0)

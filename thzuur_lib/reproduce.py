@@ -50,7 +50,7 @@ __all__ = [
     "run_cached", "run_many", "figure_runs", "all_jobs", "params_from_dict",
     "figure_2", "figure_3", "figure_4", "figure_5", "figure_6", "figure_7", "figure_8",
     "figure_9", "figure_10", "montecarlo_table", "summary_numbers", "reproduce",
-    "add_reproduce_parser", "cmd_reproduce",
+    "add_reproduce_parser", "cmd_reproduce", "CacheCorruptionWarning",
 ]
 
 ALL_SCHEMES = ("initial", "msee-mi", "msee-seq", "msee-ftrj", "msee-fpow", "masr-seq")
@@ -253,7 +253,7 @@ def all_jobs(mode: str | None = None, figures: Iterable[str] | None = None) -> l
 
 
 # --------------------------------------------------------------------- cache
-_SOURCE_EXCLUDE = {"reproduce.py", "plotting.py", "cli.py", "__main__.py", "widgets.py", "exercises.py", "browsercheck.py"}
+_SOURCE_EXCLUDE = {"reproduce.py", "plotting.py", "cli.py", "__main__.py", "widgets.py", "exercises.py", "browsercheck.py", "stress.py"}
 
 
 @functools.lru_cache(maxsize=None)
@@ -320,15 +320,91 @@ def _resolve_job(job_or_scheme, params=None, drop="paper") -> Job:
     return Job(str(job_or_scheme), params, drop)
 
 
+class CacheCorruptionWarning(UserWarning):
+    """A cache file could not be read back intact; it is set aside and recomputed."""
+
+
+_CHECKSUM = "_sha256"  # stored beside the run's fields, never returned
+
+
+def _digest(data: dict) -> str:
+    text = json.dumps(data, sort_keys=True, separators=(",", ":"), allow_nan=True)
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+def _write_entry(path: Path, data: dict) -> None:
+    """Write one cache file atomically: a unique temporary file in the same
+    folder, flushed to disk, then ``os.replace`` over ``path``.  A reader sees
+    either no file or a whole one, never a half-written one, whether the
+    writer is killed (SIGINT, SIGKILL) or two writers race on one key."""
+    import tempfile
+    path.parent.mkdir(parents=True, exist_ok=True)
+    payload = dict(data)
+    payload[_CHECKSUM] = _digest(data)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w") as fh:
+            fh.write(json.dumps(payload))
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except OSError:
+            pass
+        raise
+
+
+def _read_entry(path: Path, key: str) -> dict | None:
+    """One cache file's run, or ``None`` if absent or damaged.
+
+    A damaged file (not JSON, not a run, another run's key, or a checksum
+    that does not match its content) is reported with a
+    :class:`CacheCorruptionWarning`, moved aside to ``<name>.corrupt`` (so the
+    report is made once and the evidence kept) and treated as absent, so the
+    run is recomputed.  Files written before checksums existed are accepted
+    when their key matches.
+    """
+    import warnings
+    try:
+        raw = path.read_bytes()
+    except FileNotFoundError:
+        return None
+    except OSError as exc:
+        problem = f"cannot be read ({exc})"
+    else:
+        problem = None
+        try:
+            data = json.loads(raw.decode("utf-8"))
+        except (json.JSONDecodeError, UnicodeDecodeError) as exc:
+            problem = f"is not valid JSON ({exc})"
+        else:
+            if not isinstance(data, dict):
+                problem = "does not hold a run"
+            elif data.get("cache_key") != key:
+                problem = f"holds key {data.get('cache_key')!r}, not {key!r}"
+            elif _CHECKSUM in data and data.pop(_CHECKSUM) != _digest(data):
+                problem = "fails its checksum"
+            elif not {"scheme", "msee_mbit_per_joule", "feasible"} <= set(data):
+                problem = "lacks the fields of a run"
+            else:
+                return data
+    aside = path.with_name(path.name + ".corrupt")
+    try:
+        os.replace(path, aside)
+        where = f"; moved to {aside.name}"
+    except OSError:
+        where = ""
+    warnings.warn(f"cache file {path} {problem}{where}; recomputing that run",
+                  CacheCorruptionWarning, stacklevel=3)
+    return None
+
+
 def _lookup(job: Job, cache_dir) -> tuple[str, Path, dict | None]:
     key = cache_key(job.scheme, job.params, job.ue())
     path = _cache_path(Path(cache_dir), job.scheme, key)
-    if path.is_file():
-        try:
-            return key, path, json.loads(path.read_text())
-        except (json.JSONDecodeError, OSError):
-            pass  # a damaged entry is recomputed
-    return key, path, None
+    return key, path, _read_entry(path, key)
 
 
 def run_cached(scheme, params: Params | None = None, drop="paper", cache_dir=None,
@@ -366,11 +442,8 @@ def run_cached(scheme, params: Params | None = None, drop="paper", cache_dir=Non
     data = _jsonable(res.to_json())
     data.update({"drop": job.drop, "cache_key": key, "version": __version__,
                  "source_hash": source_hash()})
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_suffix(f".tmp{os.getpid()}")
-    tmp.write_text(json.dumps(data))
-    os.replace(tmp, path)  # atomic: parallel writers never leave half a file
-    data = json.loads(path.read_text())  # same types whether fresh or cached
+    _write_entry(path, data)  # atomic: killed or parallel writers never leave half a file
+    data = json.loads(json.dumps(data))  # same types whether fresh or cached
     data["cache_hit"] = False
     return data
 
@@ -952,6 +1025,14 @@ def cmd_reproduce(args) -> int:
     figures = None
     if getattr(args, "figures", None):
         figures = [f.strip() for f in args.figures.split(",") if f.strip()]
+        for n in figures:
+            if n not in FIGURES and n != "montecarlo":
+                raise ValueError(f"unknown figure {n!r}; choose from {', '.join(FIGURES)}, "
+                                 "montecarlo")
+    from .cli import check_output_dir  # output folders first, before any run
+    check_output_dir(args.out, "--out")
+    if getattr(args, "cache", None):
+        check_output_dir(args.cache, "--cache")
     s = reproduce(args.out, mode=args.mode, n_jobs=args.jobs, backend=args.backend,
                   scheduler=args.scheduler, progress=not args.no_progress,
                   cache_dir=getattr(args, "cache", None), figures=figures)

@@ -2,7 +2,7 @@
 
 :func:`solve_problem` tries, in order (the documented fallback chain):
 
-1. Clarabel with its default settings;
+1. Clarabel with its default tolerances;
 2. Clarabel with more iterations, static regularisation raised and looser
    tolerances (``max_iter=400, static_regularization_constant=1e-7,
    tol_gap_abs=tol_gap_rel=tol_feas=1e-7``), which often rescues
@@ -10,6 +10,14 @@
    exponential-cone models;
 3. SCS (installed with cvxpy), a first-order conic solver
    (``max_iters=5000, eps_abs=eps_rel=1e-6``: a rescue, not a precise answer).
+
+Every Clarabel attempt uses the settings :data:`CLARABEL_BASE`: the
+``faer`` sparse LDL factorisation on one thread instead of the default
+``qdldl``.  Measured on the default setup (N = 100, K = 5): one (P1.2) solve
+0.085 s against 0.11 to 0.17 s, same 40 interior-point iterations and the
+same answer; one (P4.5) solve 68 iterations and 0.22 s against 135 and
+0.5 s.  One thread keeps runs deterministic and leaves the second core to
+the parallel runs of ``reproduce``.
 
 An ``optimal`` attempt ends the chain.  An ``optimal_inaccurate`` attempt
 (Clarabel's "almost solved") ends it too when the caller gives no ``accept``
@@ -21,17 +29,22 @@ through :func:`thzuur_lib.blocks.apply_block`).
 """
 from __future__ import annotations
 
+import functools
 import time
 import warnings
 from dataclasses import dataclass, field
 
 import cvxpy as cp
 
-__all__ = ["SolveInfo", "solve_problem", "ATTEMPTS"]
+__all__ = ["SolveInfo", "solve_problem", "ATTEMPTS", "CLARABEL_BASE"]
+
+#: Settings shared by every Clarabel attempt (see the module docstring).
+CLARABEL_BASE = {"direct_solve_method": "faer", "max_threads": 1}
 
 ATTEMPTS = (
-    ("clarabel", cp.CLARABEL, {}),
-    ("clarabel-robust", cp.CLARABEL, {"max_iter": 400, "static_regularization_constant": 1e-7,
+    ("clarabel", cp.CLARABEL, {**CLARABEL_BASE}),
+    ("clarabel-robust", cp.CLARABEL, {**CLARABEL_BASE, "max_iter": 400,
+                                       "static_regularization_constant": 1e-7,
                                        "tol_gap_abs": 1e-7, "tol_gap_rel": 1e-7, "tol_feas": 1e-7}),
     ("scs", cp.SCS, {"max_iters": 5000, "eps_abs": 1e-6, "eps_rel": 1e-6}),
 )
@@ -66,6 +79,12 @@ class SolveInfo:
         return self.status in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE)
 
 
+@functools.lru_cache(maxsize=1)
+def _installed() -> frozenset:
+    """``cp.installed_solvers()`` once per process (it imports every solver: 7 ms a call)."""
+    return frozenset(cp.installed_solvers())
+
+
 def solve_problem(prob: cp.Problem, attempts=ATTEMPTS, accept=None) -> SolveInfo:
     """Solve ``prob`` through the fallback chain; never raises ``SolverError``.
 
@@ -81,7 +100,7 @@ def solve_problem(prob: cp.Problem, attempts=ATTEMPTS, accept=None) -> SolveInfo
     info = SolveInfo()
     t0 = time.perf_counter()
     for name, solver, opts in attempts:
-        if solver not in cp.installed_solvers():
+        if solver not in _installed():
             info.log.append(f"{name}: not installed")
             continue
         t_attempt = time.perf_counter()
@@ -89,7 +108,13 @@ def solve_problem(prob: cp.Problem, attempts=ATTEMPTS, accept=None) -> SolveInfo
             with warnings.catch_warnings():
                 # the status says it already; the caller records it
                 warnings.filterwarnings("ignore", message="Solution may be inaccurate")
-                prob.solve(solver=solver, **opts)
+                # warm_start=False: cvxpy's default (True) hands a re-solved problem to
+                # the cached Clarabel object through ``update()``, which keeps the
+                # equilibration of the first data set and every setting of an earlier
+                # attempt (a robust retry's tolerances leaked into the next default
+                # solve); on (P1.2) re-solved at a new point that gave a model value
+                # 4 % low and a rounding 30 % below the fresh solve's.
+                prob.solve(solver=solver, warm_start=False, **opts)
             status = prob.status
         except (cp.error.SolverError, ArithmeticError, ValueError) as exc:
             status = f"error: {type(exc).__name__}: {str(exc)[:120]}"

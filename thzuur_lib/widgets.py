@@ -302,7 +302,7 @@ class ModelExplorer(_ControlsMixin):
         self.summary: dict | None = None
         self.n_draws = 0
         self.widget = None
-        self._msg = self._image = None
+        self._msg = self._image = self._readout = None
         if build_widget:
             self._build()
         self._changed()
@@ -312,9 +312,12 @@ class ModelExplorer(_ControlsMixin):
 
         controls = self._build_controls()
         self._msg = w.HTML()
+        # the MSEE as text too (readable without the figure, and by tests)
+        self._readout = w.HTML(layout=w.Layout(margin="4px 0 0 8px"))
+        self._readout.add_class("thzuur-msee")
         self._image = w.Image(format="png", layout=w.Layout(max_width="100%"))
         self.widget = w.VBox([w.HBox([w.VBox(controls[:3]), w.VBox(controls[3:])]),
-                              self._msg, self._image])
+                              self._readout, self._msg, self._image])
 
     def set(self, **changes) -> "ModelExplorer":
         """Change controls (``a_f``, ``T``, ``p_ave``, ``P_lim``, ``H``, ``drop``) and redraw."""
@@ -339,6 +342,8 @@ class ModelExplorer(_ControlsMixin):
         try:
             data = self.compute()
         except ValueError as exc:  # NoCyclicPathError is a ValueError
+            if self._readout is not None:
+                self._readout.value = "<b>MSEE: no valid design for this setting</b>"
             self._show_message(f"{exc}")
             return
         fig = self.draw(data)
@@ -348,6 +353,10 @@ class ModelExplorer(_ControlsMixin):
         self.n_draws += 1
         self._show_message("")
         self._show_figure(fig)
+        if self._readout is not None:  # after the figure: a new readout means a new figure
+            worst = int(np.argmin(m.see)) + 1
+            self._readout.value = (f"<b>MSEE = {m.msee:.3f} Mbit/J</b> (worst user UE{worst}, "
+                                   f"AFPC {m.afpc:.1f} W, {self.summary['path']} loop)")
 
     @staticmethod
     def draw(data: dict):

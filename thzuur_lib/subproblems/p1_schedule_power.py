@@ -62,14 +62,29 @@ from ..metrics import evaluate
 from ..params import Params
 from ..power import flight_power
 
-__all__ = ["solve_p1", "build_p1_model", "p1_coefficients", "round_schedule",
-           "repair_schedule", "recover_power", "P1Model", "ZT_FLOOR", "MU_RESTART"]
+__all__ = ["solve_p1", "build_p1_model", "p1_model_for", "P1_ATTEMPTS", "p1_coefficients", "round_schedule",
+           "repair_schedule", "recover_power", "round_schedule_argmax", "P1Model", "ZT_FLOOR", "MU_RESTART"]
 
 #: Penalty price used after the first outer round when ``mu0 = 0``.
 MU_RESTART = 1e-3
 
 #: Floor on the expansion point zt0 in f1_ub (its gradient is 0/0 at zt0 = 0).
 ZT_FLOOR = 1e-6
+
+
+#: Fallback chain of this block: Clarabel with a duality-gap tolerance of 1e-6 (the
+#: answer is rounded and evaluated exactly, so the default 1e-8 buys nothing; measured
+#: on the paper drop after three MSEE-Seq passes: 53 interior-point iterations and
+#: status optimal, against 76 and optimal_inaccurate at 1e-8), then the library's
+#: robust Clarabel and SCS.
+P1_ATTEMPTS = (("clarabel-gap1e-6", cp.CLARABEL, {**_solver.CLARABEL_BASE,
+                                                   "tol_gap_abs": 1e-6, "tol_gap_rel": 1e-6}),
+               *_solver.ATTEMPTS[1:])
+
+
+def _solve(prob: cp.Problem):
+    """``_solver.solve_problem`` (a module attribute, so tests can replace it) with P1_ATTEMPTS."""
+    return _solver.solve_problem(prob, attempts=P1_ATTEMPTS)
 
 
 # ---------------------------------------------------------------- coefficients
@@ -127,6 +142,14 @@ def _f1_ub_affine(zt0: np.ndarray, pt0: np.ndarray, c: np.ndarray):
 class P1Model:
     """The DPP model of (P1.2), compiled once and re-solved at new points.
 
+    Every number that changes between visits of the block is a
+    ``cp.Parameter``: the constants ``C_n``, ``D_kn`` of Term I (through
+    :func:`~thzuur_lib.bounds.z1_cvx_epigraph`), the tangent plane of Term II
+    and the penalty.  One instance therefore serves every visit of the block
+    with the same ``(N, K)`` and C3/C4 data; :func:`p1_model_for` keeps one per
+    process, so cvxpy compiles (P1.2) once per process and shape instead of
+    once per visit (about 0.3 s each on the default setup).
+
     Attributes
     ----------
     problem : cvxpy.Problem
@@ -141,34 +164,61 @@ class P1Model:
     """
 
     def __init__(self, coef: dict, params: Params):
-        B, C, D, scale = coef["B"], coef["C"], coef["D"], coef["scale"]
-        N, K = B.shape
-        self.N, self.K, self.coef = N, K, coef
+        N, K = coef["B"].shape
+        self.N, self.K = N, K
+        scale = 1.0 / (2.0 * N * np.log(2.0))
         zt = cp.Variable((N, K), nonneg=True, name="zt")
         pt = cp.Variable((N, K), nonneg=True, name="pt")
         t = cp.Variable(name="t")
         eta = cp.Variable(nonneg=True, name="eta")
+        # Term I constants (Lemma 1 with a = C_n, b = D_kn)
+        self.one_plus_a = cp.Parameter((N, K), nonneg=True, name="z1_1pa")
+        self.b = cp.Parameter((N, K), nonneg=True, name="z1_b")
+        self.k1 = cp.Parameter((N, K), nonneg=True, name="z1_k1")
+        self.k2 = cp.Parameter((N, K), nonneg=True, name="z1_k2")
+        # Term II tangent plane (f1_ub) and penalty
         self.a0 = cp.Parameter((N, K), name="f1_a0")
         self.gx = cp.Parameter((N, K), name="f1_gx")
         self.gy = cp.Parameter((N, K), nonneg=True, name="f1_gy")
         self.w = cp.Parameter((N, K), name="pen_w")          # 1 - 2 zt0
         self.c0 = cp.Parameter(nonneg=True, name="pen_c0")   # sum zt0^2
         self.mu = cp.Parameter(nonneg=True, name="mu")
-        term1 = bounds.z1_cvx(zt, pt, C, D)                   # Term I, concave (Lemma 1)
+        term1, z1_cons, _ = bounds.z1_cvx_epigraph(zt, pt, self.one_plus_a, self.b,
+                                                   self.k1, self.k2)   # Term I (Lemma 1)
         term2_ub = self.a0 + cp.multiply(self.gx, zt) + cp.multiply(self.gy, pt)  # f1_ub
         asr = scale * cp.sum(term1 - term2_ub, axis=0)        # (K,) bps/Hz
-        cons = [
-            asr >= t,                                           # (cvx_p11), all k
+        cons = z1_cons + [
+            asr >= t,                                           # (24a), all k
             (cp.sum(pt, axis=0) / N <= params.pk_ave if params.c3_mode == "per-user"
-             else cp.sum(pt) / N <= params.pk_ave),             # (19b): C3
+             else cp.sum(pt) / N <= params.pk_ave),             # (22b): C3
             pt <= params.pk_max * zt,                           # C4 with pt = p_k zt
             cp.sum(zt, axis=1) <= 1.0,                          # C2
-            zt <= 1.0,                                          # (19e)
-            cp.sum(cp.multiply(self.w, zt)) + self.c0 <= eta,   # (P11_binary_cvx_modified)
+            zt <= 1.0,                                          # (22e)
+            cp.sum(cp.multiply(self.w, zt)) + self.c0 <= eta,   # (25b)
         ]
         self.problem = cp.Problem(cp.Maximize(t - self.mu * eta / N), cons)
         self.zt, self.pt, self.t, self.eta = zt, pt, t, eta
         self.asr = asr
+        self.set_coefficients(coef)
+
+    def set_coefficients(self, coef: dict) -> None:
+        """Load the constants ``B``, ``C``, ``D`` of :func:`p1_coefficients`.
+
+        Slots with ``C_n = 0`` (relay silent, possible after (P2)) carry no
+        Term I: its coefficients are set to 0 there, which avoids the
+        division by ``a b = 0`` of the unparametrised form.
+        """
+        if coef["B"].shape != (self.N, self.K):
+            raise ValueError(f"coefficients of shape {coef['B'].shape} for a model of "
+                             f"shape {(self.N, self.K)}")
+        self.coef = coef
+        C, D = np.asarray(coef["C"], dtype=float), np.asarray(coef["D"], dtype=float)
+        live = C > 0
+        ab = np.where(live, C * D, 1.0)
+        self.one_plus_a.value = 1.0 + np.where(live, C, 0.0)
+        self.b.value = D
+        self.k1.value = np.where(live, (1.0 + C) / ab, 0.0)
+        self.k2.value = np.where(live, 1.0 / ab, 0.0)
 
     def set_point(self, zt0: np.ndarray, pt0: np.ndarray, mu: float) -> None:
         """Set the expansion point ``(zt0, pt0)`` and the penalty ``mu``."""
@@ -182,6 +232,24 @@ class P1Model:
     @property
     def variables(self) -> dict:
         return {"zt": self.zt, "pt": self.pt, "t": self.t, "eta": self.eta}
+
+
+#: One compiled (P1.2) per process and shape (see :class:`P1Model`), at most 8.
+_MODELS: dict = {}
+
+
+def p1_model_for(coef: dict, params: Params) -> P1Model:
+    """The process's (P1.2) model for this shape and C3/C4 data, loaded with ``coef``."""
+    N, K = coef["B"].shape
+    key = (N, K, params.c3_mode, float(params.pk_ave), float(params.pk_max))
+    model = _MODELS.get(key)
+    if model is None:
+        if len(_MODELS) >= 8:
+            _MODELS.pop(next(iter(_MODELS)))
+        model = _MODELS[key] = P1Model(coef, params)
+    else:
+        model.set_coefficients(coef)
+    return model
 
 
 def build_p1_model(design: Design, params: Params, ue: np.ndarray, mu: float = 0.0,
@@ -317,14 +385,61 @@ def repair_schedule(zeta: np.ndarray, zt: np.ndarray, pk: np.ndarray,
     return z, p, info
 
 
-def _binary_from_relaxed(design: Design, zt: np.ndarray, pt: np.ndarray, params: Params):
-    """Round and repair a relaxed iterate; returns (design, repair info)."""
+def round_schedule_argmax(zt: np.ndarray, floor: float = 0.05) -> np.ndarray:
+    """Give each slot to the user with the largest relaxed share (if at least ``floor``).
+
+    A second rounding of a relaxed schedule, used beside :func:`round_schedule`:
+    where the relaxation time-shares a slot between two users at about 0.5
+    each, rounding to the nearest integer gives the slot to both (and the
+    repair to one) or, below 0.5, to nobody, which wastes the slot; the
+    argmax keeps every slot that the relaxation uses.
+
+    Parameters
+    ----------
+    zt : (N, K) array
+    floor : float
+        Slots whose largest share is below this stay empty.
+
+    Returns
+    -------
+    (N, K) array of 0.0 / 1.0, at most one 1 per row (C1, C2).
+    """
+    z = np.clip(np.asarray(zt, dtype=float), 0.0, 1.0)
+    out = np.zeros_like(z)
+    rows = np.where(z.max(axis=1) >= floor)[0]
+    out[rows, np.argmax(z[rows], axis=1)] = 1.0
+    return out
+
+
+def _binary_candidates(design: Design, zt: np.ndarray, pt: np.ndarray, params: Params):
+    """The binary designs made from a relaxed iterate, each with its repair info.
+
+    1. nearest rounding (:func:`round_schedule`) with ``p_k = pt / zt``;
+    2. argmax rounding (:func:`round_schedule_argmax`) with ``p_k = pt``: the
+       energy the relaxation gave the user in the slot, spread over the whole
+       slot (so C3 holds as in the relaxation, and by the concavity of the
+       rate in the power the slot carries at least as many bits).
+    Both go through :func:`repair_schedule`.
+    """
+    out = []
     pk = recover_power(zt, pt)
     zeta = round_schedule(zt)
     rounded = int(np.sum(np.abs(zeta - np.clip(zt, 0, 1)) > 1e-6))
-    zeta, pk, rep = repair_schedule(zeta, zt, pk, params)
-    rep["rounded_entries"] = rounded
-    return design.with_(zeta=zeta, pk=pk), rep
+    z1, p1_, rep = repair_schedule(zeta, zt, pk, params)
+    rep.update(rounded_entries=rounded, rounding="nearest")
+    out.append((design.with_(zeta=z1, pk=p1_), rep))
+    zeta = round_schedule_argmax(zt)
+    if not np.array_equal(zeta, z1):
+        z2, p2_, rep = repair_schedule(zeta, zt, np.where(zeta > 0, pt, 0.0), params)
+        rep.update(rounded_entries=int(np.sum(np.abs(zeta - np.clip(zt, 0, 1)) > 1e-6)),
+                   rounding="argmax")
+        out.append((design.with_(zeta=z2, pk=p2_), rep))
+    return out
+
+
+def _binary_from_relaxed(design: Design, zt: np.ndarray, pt: np.ndarray, params: Params):
+    """Round (to nearest) and repair a relaxed iterate; returns (design, repair info)."""
+    return _binary_candidates(design, zt, pt, params)[0]
 
 
 def _feasible(design: Design, params: Params, objective: str) -> bool:
@@ -339,7 +454,9 @@ def _value(m, objective: str) -> float:
 def solve_p1(design: Design, params: Params, ue: np.ndarray, objective: str = "msee",
              *, tol: float = 1e-4, max_inner: int = 8, max_outer: int = 8,
              max_iter: int = 30, mu0: float = 3e-3, mu_factor: float = 3.0,
-             bin_tol: float = 1e-3, **options) -> BlockProposal:
+             bin_tol: float = 1e-3, patience: int | None = 3, stall_tol: float = 1e-5,
+             resume: bool = True, resume_steps: int = 2, mu_resume: float = 0.03,
+             **options) -> BlockProposal:
     """Block (P1): penalty SCA over (zt, pt), then round and repair.
 
     Parameters
@@ -365,6 +482,32 @@ def solve_p1(design: Design, params: Params, ue: np.ndarray, objective: str = "m
         relaxation spread out first.
     bin_tol : float
         The relaxed schedule counts as binary when ``max min(zt, 1 - zt) < bin_tol``.
+    patience : int or None
+        Inexact block step: stop once the best exact objective of the rounded
+        iterates has not risen by more than ``stall_tol`` (relative) for
+        ``patience`` solves in a row.  ``None`` runs the full penalty
+        continuation down to ``bin_tol``.  Measured on the paper drop with
+        MSEE-Seq: after the first visit, the relaxed schedule of (P1.2)
+        spreads to time shares near 0.5 and every gain of the block comes
+        from the first one to four iterates (the SCA step at the current
+        schedule); the rest of the continuation only drives ``mu`` up until
+        the schedule is binary again, and rounds back to the start.  The
+        next visit of the block resumes from the new point, so stopping
+        early loses nothing the loop cannot find again.
+    stall_tol : float
+        Relative rise of the best exact value that counts as progress.
+    resume : bool
+        Penalty continuation across visits: an improved design carries
+        ``meta["p1_mu_end"]``, the price at which this visit stopped, and the
+        next visit starts at ``max(mu0, p1_mu_end / mu_factor**resume_steps)``
+        instead of ``mu0``.  After the first visit the relaxation at a small
+        price spreads to time shares near 0.5 whose roundings are poor, so a
+        restart from ``mu0`` spends most of its solves climbing back to a
+        binary schedule.
+    resume_steps : int
+        How many growth steps below the previous end price to restart.
+    mu_resume : float
+        Lowest starting price of a resumed visit (bps/Hz per slot).
 
     Returns
     -------
@@ -387,7 +530,7 @@ def solve_p1(design: Design, params: Params, ue: np.ndarray, objective: str = "m
             "repair": None}
     t_build = time.perf_counter()
     coef = p1_coefficients(design, params, ue)
-    model = P1Model(coef, params)
+    model = p1_model_for(coef, params)
     build_s = time.perf_counter() - t_build
     to_unit = ((lambda t: params.B_hz * t / coef["pf_mean"] / 1e6) if objective == "msee"
                else (lambda t: t))
@@ -395,6 +538,12 @@ def solve_p1(design: Design, params: Params, ue: np.ndarray, objective: str = "m
     zt0 = np.array(design.zeta, dtype=float)
     pt0 = np.array(design.pk * design.zeta, dtype=float)
     mu = float(mu0)
+    resumed_from = design.meta.get("p1_mu_end") if resume else None
+    if resumed_from is not None and mu0 > 0:
+        # penalty continuation across visits: start ``resume_steps`` growth steps
+        # below the price at which the previous visit ended
+        mu = max(mu, mu_resume, float(resumed_from) / mu_factor ** resume_steps)
+    mu_start = mu
     trace = {"mu": [], "eta": [], "t": [], "max_frac": [], "exact": [], "relaxed_exact": [],
              "attempts": [], "solver_s": [], "wall_s": [], "outer": []}
     solver_s = 0.0
@@ -403,6 +552,7 @@ def solve_p1(design: Design, params: Params, ue: np.ndarray, objective: str = "m
     it = 0
     stop = "max_outer"
     binary_reached = False
+    stalled = 0
     for outer in range(max_outer):
         prev_obj = None
         for inner in range(max_inner):
@@ -410,7 +560,7 @@ def solve_p1(design: Design, params: Params, ue: np.ndarray, objective: str = "m
                 break
             model.set_point(zt0, pt0, mu)
             try:
-                sinfo = _solver.solve_problem(model.problem)
+                sinfo = _solve(model.problem)
             except Exception as exc:  # cvxpy errors must not crash the block
                 status = f"exception: {type(exc).__name__}: {str(exc)[:120]}"
                 stop = "solver_failure"
@@ -432,8 +582,11 @@ def solve_p1(design: Design, params: Params, ue: np.ndarray, objective: str = "m
             max_frac = float(np.max(np.minimum(zt, 1.0 - zt)))
             relaxed = design.with_(zeta=zt, pk=recover_power(zt, pt))
             relaxed_val = _value(evaluate(relaxed, params, ue), objective)
-            cand, rep = _binary_from_relaxed(design, zt, pt, params)
-            val = _value(evaluate(cand, params, ue), objective)
+            val, cand, rep = -np.inf, None, None
+            for c, r in _binary_candidates(design, zt, pt, params):
+                v = _value(evaluate(c, params, ue), objective)
+                if cand is None or (np.isfinite(v) and v > val and _feasible(c, params, objective)):
+                    val, cand, rep = v, c, r
             trace["mu"].append(mu)
             trace["eta"].append(eta)
             trace["t"].append(t_val)
@@ -442,12 +595,21 @@ def solve_p1(design: Design, params: Params, ue: np.ndarray, objective: str = "m
             trace["relaxed_exact"].append(relaxed_val)
             trace["outer"].append(outer)
             last = {"zt": zt, "pt": pt, "t": t_val, "relaxed": relaxed_val, "repair": rep}
+            gained = False
             if np.isfinite(val) and val > best["value"] and _feasible(cand, params, objective):
+                gained = val > best["value"] * (1.0 + stall_tol)
                 best.update(design=cand, value=val, iter=it, model_t=t_val, repair=rep)
             zt0, pt0 = zt, pt
+            if patience is not None:
+                stalled = 0 if gained else stalled + 1
+                if stalled >= patience:
+                    stop = "stalled"
+                    break
             if prev_obj is not None and abs(obj - prev_obj) <= tol * max(abs(prev_obj), 1e-12):
                 break
             prev_obj = obj
+        if stop == "stalled":
+            break
         if stop == "solver_failure" or it >= max_iter:
             if stop != "solver_failure":
                 stop = "max_iter"
@@ -461,6 +623,9 @@ def solve_p1(design: Design, params: Params, ue: np.ndarray, objective: str = "m
     wall = time.perf_counter() - t_start
     model_t = best["model_t"] if best["model_t"] is not None else (last["t"] if last else None)
     improved = best["design"] is not design
+    # the price this visit ended at travels with an improved design (penalty continuation)
+    out_design = (best["design"].with_(meta={**best["design"].meta, "p1_mu_end": float(mu)})
+                  if improved else design)
     info = {
         "start_value": start_value, "best_value": best["value"], "improved": bool(improved),
         "best_iter": best["iter"], "iterations": it, "stop": stop,
@@ -483,6 +648,7 @@ def solve_p1(design: Design, params: Params, ue: np.ndarray, objective: str = "m
     info.update({f"repair_{k}": v for k, v in rep.items()})
     if not improved:
         status = f"{status} (no improvement, input design returned)"
-    return BlockProposal(design=best["design"], status=status, solve_s=wall, solver_s=solver_s,
+    info.update(mu_start=mu_start, mu_end=float(mu))
+    return BlockProposal(design=out_design, status=status, solve_s=wall, solver_s=solver_s,
                          model_value=(to_unit(model_t) if model_t is not None else None),
                          info=info)

@@ -8,8 +8,8 @@ paper's normalisation Remark) and solves the convex restriction (P4.5)
 
     maximise  psi - lambda^(m) omega
     s.t.      C10-C14,  omega >= mean(P_f^ub(v, mu)) / P_lim,  omega <= 1 (C9),
-              mu >= 0,  (prop_cvx),  (45c) for every k,  (45d),  u^2 <= dist_sq_lin,
-              (rk_ub), (cvx_36e),  ||q[n] - q^(m)[n]|| <= Delta (trust region),
+              mu >= 0,  (42),  (48c) for every k,  (48d),  u^2 <= dist_sq_lin,
+              (43e), (43f),  ||q[n] - q^(m)[n]|| <= Delta (trust region),
 
 then updates ``lambda`` and repeats until ``|F| <= eps2`` with
 ``F = minASR(new) - lambda^(m) mean P_f(new) / P_lim`` (exact values).
@@ -17,10 +17,10 @@ then updates ``lambda`` and repeats until ``|F| <= eps2`` with
 Bounds used (one source of truth: :mod:`thzuur_lib.bounds`):
 
 * ``flight_power_ub_cvx`` (coefficient 3, errata item 3) with the slack
-  ``mu`` and the tangent ``induced_lin_lhs`` of (prop_ncvx);
+  ``mu`` and the tangent ``induced_lin_lhs`` of (40e);
 * ``f41_lb`` (Lemma 3) for ``ln(1 + SNR_b)``, ``f42_cvx`` (exact, DCP) and
   ``f44_lb`` for ``ln(1 + SNR_u) = f42(s, w) - f44(w)``;
-* ``f43_lb`` for (45d) and ``dist_sq_lin`` for the last constraint of (P4.5).
+* ``f43_lb`` for (48d) and ``dist_sq_lin`` for the last constraint of (P4.5).
 
 Two departures from the printed model, both keep (P4.5) a *restriction*
 (every feasible point of the model is feasible for (P4) with an exact
@@ -71,8 +71,12 @@ residuals about 1e-11).  The library's fallback chain would then spend
 about 30 to 50 s per round in robust Clarabel and SCS.  This block therefore
 passes its own chain :data:`P4_ATTEMPTS` to
 :func:`thzuur_lib.solver.solve_problem`, starting with Clarabel at a gap
-tolerance of 1e-6 (100 times below ``eps2``); every point is evaluated
-exactly afterwards anyway.
+tolerance of 1e-6 (100 times below ``eps2``), then robust Clarabel; every
+point is evaluated exactly afterwards anyway.  SCS is left out: on the
+drops where it was reached (seed 3, MSEE-MI) it took about 7 s for one
+round whose answer the acceptance rule then rejected.  A round that both
+attempts fail is handled like a rejected one (trust radius halved, at most
+two failures in a row).
 """
 from __future__ import annotations
 
@@ -95,9 +99,10 @@ __all__ = ["solve_p4", "build_p45_model", "P45Model", "exact_ratio", "P4_ATTEMPT
 
 #: Fallback chain of this block (see the module docstring): Clarabel with a duality-gap
 #: tolerance of 1e-6 (100 times below eps2 = 1e-4; every point is re-evaluated exactly),
-#: then the library's chain (default Clarabel, robust Clarabel, SCS).
-P4_ATTEMPTS = (("clarabel-gap1e-6", cp.CLARABEL, {"tol_gap_abs": 1e-6, "tol_gap_rel": 1e-6}),
-               *_solver.ATTEMPTS)
+#: then robust Clarabel (no SCS, see the module docstring).
+P4_ATTEMPTS = (("clarabel-gap1e-6", cp.CLARABEL, {**_solver.CLARABEL_BASE,
+                                                   "tol_gap_abs": 1e-6, "tol_gap_rel": 1e-6}),
+               _solver.ATTEMPTS[1])
 
 
 def _solve(prob: cp.Problem):
@@ -152,7 +157,7 @@ class P45Model:
     problem : cvxpy.Problem
     var : dict of cvxpy.Variable (``psi, omega, mu, q, v, s, r, w, u`` and the
         exponential-cone slacks ``xr, tr, Sr, xw, tw, Sw``) and the expression
-        ``rate`` (the left side of (45c), one entry per user, bps/Hz)
+        ``rate`` (the left side of (48c), one entry per user, bps/Hz)
     par : dict of cvxpy.Parameter (expansion-point coefficients, ``lam``, ``q0``, ``delta``)
     pairs : (M, 2) int array of scheduled ``(n, k)``
     objective : ``"msee"`` or ``"masr"``
@@ -189,7 +194,7 @@ class P45Model:
         u0 = d_ku
         mu0 = _b.induced_mu(np.linalg.norm(v0, axis=1), params.nu0)
         w0p = w0[nn]
-        # (45c), first term: f41 with y = w + (kappa c0/pk) r w, r w bounded by AM-GM
+        # (48c), first term: f41 with y = w + (kappa c0/pk) r w, r w bounded by AM-GM
         k0s, k1s, pk = c["k0s"], c["k1s"], c["pk"]
         y0 = w0p + ka * c0 * r0 * w0p / pk
         cst, (sx, sy) = _affine_coeffs(lambda x, y: _b.f41_lb(x, y, r0, y0, k0s, k1s), 2)
@@ -201,11 +206,11 @@ class P45Model:
         # square(sqrt(coef) r), which keeps the SOC well scaled (coef ~ 1e-10, r^2 ~ 1e7)
         self._set("f41_rr", np.sqrt(np.maximum(-sy * ka * c0 / (2.0 * pk) * theta, 0.0)))
         self._set("f41_ww", np.sqrt(np.maximum(-sy * ka * c0 / (2.0 * pk) / theta, 0.0)))
-        # (45c), third term: f44_lb(w; w0, k3)
+        # (48c), third term: f44_lb(w; w0, k3)
         cst, (sw,) = _affine_coeffs(lambda x: _b.f44_lb(x, w0p, c["k3s"]), 1)
         self._set("f44_c", cst)
         self._set("f44_w", sw)
-        # (45d): s <= f43_lb(u; u0, a_f) / kappa (s in units of kappa c0)
+        # (48d): s <= f43_lb(u; u0, a_f) / kappa (s in units of kappa c0)
         cst, (su,) = _affine_coeffs(lambda x: _b.f43_lb(x, u0, a_f), 1)
         self._set("f43_c", cst / ka)
         self._set("f43_u", su / ka)
@@ -219,7 +224,7 @@ class P45Model:
         Dy = _b.dist_sq_lin(ey, q0, ue, H)[nn, kk] - D0
         self._set("dl_c", D0)
         self._set("dl_g", np.column_stack([Dx, Dy]))
-        # (prop_cvx): induced_lin_lhs(mu, v; mu0, v0, nu0) >= mu^-2
+        # (42): induced_lin_lhs(mu, v; mu0, v0, nu0) >= mu^-2
         N = q0.shape[0]
         L0 = _b.induced_lin_lhs(np.zeros(N), np.zeros((N, 2)), mu0, v0, params.nu0)
         Lm = _b.induced_lin_lhs(np.ones(N), np.zeros((N, 2)), mu0, v0, params.nu0) - L0
@@ -283,7 +288,7 @@ def build_p45_model(design: Design, params: Params, ue: np.ndarray,
     pk = design.pk[nn, kk]
     pu = design.pu[nn]
     pb = np.maximum(design.pb[nn], _PB_FLOOR)
-    # constants of (36c) in the scaled slacks r/(kappa c0), w/(kappa c0), s/(kappa c0)
+    # constants of (43c) in the scaled slacks r/(kappa c0), w/(kappa c0), s/(kappa c0)
     ka = _KAPPA
     k0s = (pu + design.pb[nn]) / (pk * pu) * c0 * ka
     k1s = c0 * ka / pu
@@ -346,7 +351,7 @@ def build_p45_model(design: Design, params: Params, ue: np.ndarray,
             cp.norm(v[1:] - v[:-1], 2, axis=1) <= p.dv_max,                # C13
             cp.norm(q - qb[None, :], 2, axis=1) <= p.R2,                   # C14
             cp.norm(q - par["q0"], 2, axis=1) <= par["delta"],             # trust region
-            # (cvx_36e) exactly: d_bu^2 exp(a_f d_bu) <= kappa w
+            # (43f) exactly: d_bu^2 exp(a_f d_bu) <= kappa w
             xw >= cp.norm(cp.hstack([q - qb[None, :], np.full((N, 1), p.H)]), 2, axis=1),
             b * cp.square(xw) <= tw,
             cp.rel_entr(xw, sq * Sw) + tw <= 0,
@@ -357,7 +362,7 @@ def build_p45_model(design: Design, params: Params, ue: np.ndarray,
             cons += [
                 omega >= cp.sum(_b.flight_power_ub_cvx(v, mu, p)) / (N * p.P_lim),  # (P4.2)
                 par["ind_c"] + cp.multiply(par["ind_mu"], mu)
-                + cp.sum(cp.multiply(par["ind_v"], v), axis=1) >= cp.power(mu, -2),  # (prop_cvx)
+                + cp.sum(cp.multiply(par["ind_v"], v), axis=1) >= cp.power(mu, -2),  # (42)
                 omega <= 1.0,                                              # C9
             ]
         else:  # MASR: C9 dropped and lambda = 0, so mu and omega play no role
@@ -375,10 +380,10 @@ def build_p45_model(design: Design, params: Params, ue: np.ndarray,
             rate = A @ (term41 - term42 + term44)                           # (K,) bps/Hz
             var["rate"] = rate
             cons += [
-                rate >= psi,                                                # (45c)
-                s <= par["f43_c"] + cp.multiply(par["f43_u"], u),           # (45d)
+                rate >= psi,                                                # (48c)
+                s <= par["f43_c"] + cp.multiply(par["f43_u"], u),           # (48d)
                 cp.square(u) <= par["dl_c"] + cp.sum(cp.multiply(par["dl_g"], qp), axis=1),
-                # (rk_ub) exactly: d_ku^2 exp(a_f d_ku) <= kappa r
+                # (43e) exactly: d_ku^2 exp(a_f d_ku) <= kappa r
                 xr >= cp.norm(cp.hstack([qp - qk, np.full((M, 1), p.H)]), 2, axis=1),
                 b * cp.square(xr) <= tr,
                 cp.rel_entr(xr, sq * Sr) + tr <= 0,
@@ -426,7 +431,8 @@ def _project(design: Design, q: np.ndarray, v: np.ndarray, params: Params,
 
 def solve_p4(design: Design, params: Params, ue: np.ndarray, objective: str = "msee",
              max_rounds: int = 15, eps2: float | None = None, delta0: float = 5.0,
-             delta_min: float = 0.05, tol: float = 1e-4, **options) -> BlockProposal:
+             delta_min: float = 0.05, tol: float = 1e-4, stall_tol: float | None = 2e-3,
+             **options) -> BlockProposal:
     """Block (P4): Dinkelbach's method (Algorithm 1) on (P4.5), with a trust region.
 
     Parameters
@@ -448,6 +454,14 @@ def solve_p4(design: Design, params: Params, ue: np.ndarray, objective: str = "m
         Stop when the trust radius falls below this, m.
     tol : float
         For ``"masr"``: stop when the fractional increase of min ASR is below ``tol``.
+    stall_tol : float or None
+        Inexact block step (``"msee"``): stop after an accepted round whose
+        exact ratio rose by less than this fraction, even if ``|F| > eps2``.
+        Dinkelbach's later rounds each add a few hundredths of a per cent
+        (paper drop: rounds 5 to 10 of the first visit add 0.2 % in all),
+        while the other blocks, solved next, move the expansion point
+        anyway; the block-coordinate loop returns to (P4) as long as its
+        pass gain exceeds ``eps1``.  ``None``: Dinkelbach to ``|F| <= eps2``.
 
     Returns
     -------
@@ -479,6 +493,7 @@ def solve_p4(design: Design, params: Params, ue: np.ndarray, objective: str = "m
                              time.perf_counter() - t_start, 0.0, None, info)
     delta = float(delta0)
     cur = design
+    failures = 0
     for m in range(max_rounds):
         tr = time.perf_counter()
         model.set_point(cur.q, cur.v, lam, delta, p, ue)
@@ -498,11 +513,18 @@ def solve_p4(design: Design, params: Params, ue: np.ndarray, objective: str = "m
         info["lambda"].append(lam)
         info["delta"].append(delta)
         if not sol.ok:
+            # a failed round is treated like a rejected one: shrink the trust region
+            # (a shorter step is better conditioned) and try again, twice at most
             info["accepted"].append(False)
             info["F"].append(None)
             info["round_wall_s"].append(time.perf_counter() - tr)
-            info["stop"] = f"solver status {sol.status}"
-            break
+            failures += 1
+            delta *= 0.5
+            if failures >= 2 or delta < delta_min:
+                info["stop"] = f"solver status {sol.status}"
+                break
+            continue
+        failures = 0
         psi = float(model.var["psi"].value)
         om = float(model.var["omega"].value)
         info["model_psi"].append(psi)
@@ -528,6 +550,9 @@ def solve_p4(design: Design, params: Params, ue: np.ndarray, objective: str = "m
                 model_value = p.B_hz * psi / (om * p.P_lim) / 1e6 if om > 0 else None
                 if abs(F) <= eps2:
                     info["converged"], info["stop"] = True, f"|F| <= eps2 = {eps2:g}"
+                    break
+                if stall_tol is not None and ratio_n - prev <= stall_tol * abs(prev):
+                    info["stop"] = f"stalled: ratio rose by less than {stall_tol:g}"
                     break
             else:
                 model_value = psi

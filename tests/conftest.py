@@ -1,0 +1,71 @@
+"""Shared test set-up: the browser tests and what they need.
+
+Tests marked ``browser`` (``pytestmark = pytest.mark.browser``) drive Debian's
+Chromium through Playwright.  Without Chromium (or Playwright) they are
+skipped, and the run ends with ONE line that says so and names the install
+command, so that the README's test command passes on a fresh machine.
+
+``THZUUR_REQUIRE_BROWSER=1`` (set by ``.ci/run``) turns the absence into a
+failure: CI never skips them.  ``THZUUR_CHROMIUM`` (or ``CHROMIUM``) points at
+another Chromium binary; the default is ``/usr/bin/chromium``.
+"""
+from __future__ import annotations
+
+import importlib.util
+import os
+from pathlib import Path
+
+import pytest
+
+CHROMIUM = os.environ.get("THZUUR_CHROMIUM") or os.environ.get("CHROMIUM") or "/usr/bin/chromium"
+INSTALL_HINT = "apt-get install chromium"
+_SKIPPED: list = []
+
+
+def browser_missing() -> str | None:
+    """Why the browser tests cannot run here, or None when they can."""
+    if not Path(CHROMIUM).exists():
+        return f"no Chromium at {CHROMIUM}"
+    if importlib.util.find_spec("playwright") is None:
+        return "Playwright is not installed (`pip install -r requirements.txt`)"
+    return None
+
+
+def browser_required() -> bool:
+    return os.environ.get("THZUUR_REQUIRE_BROWSER", "").strip().lower() not in ("", "0", "false", "no")
+
+
+def pytest_configure(config):
+    config.addinivalue_line("markers", "browser: needs Debian's Chromium and Playwright "
+                                       f"(`{INSTALL_HINT}`); skipped without them unless "
+                                       "THZUUR_REQUIRE_BROWSER=1")
+
+
+def pytest_collection_modifyitems(config, items):
+    why = browser_missing()
+    if why is None or browser_required():
+        return  # run them (and fail loudly if the browser is missing but required)
+    mark = pytest.mark.skip(reason=f"browser test: {why}; install it with `{INSTALL_HINT}`")
+    for item in items:
+        if item.get_closest_marker("browser") is not None:
+            item.add_marker(mark)
+            _SKIPPED.append(item.nodeid)
+
+
+def pytest_terminal_summary(terminalreporter, exitstatus, config):
+    if _SKIPPED:
+        files = sorted({n.split("::")[0] for n in _SKIPPED})
+        terminalreporter.write_line(
+            f"SKIPPED {len(_SKIPPED)} browser test(s) in {', '.join(files)}: {browser_missing()}; "
+            f"install it with `{INSTALL_HINT}` (CI sets THZUUR_REQUIRE_BROWSER=1 and never skips them)",
+            yellow=True, bold=True)
+
+
+@pytest.fixture(scope="session")
+def chromium() -> str:
+    """Path of the Chromium binary; fails (does not skip) when it is missing here."""
+    why = browser_missing()
+    if why is not None:
+        pytest.fail(f"{why}: install it (`{INSTALL_HINT}`); THZUUR_REQUIRE_BROWSER is set, "
+                    "so the browser tests must run", pytrace=False)
+    return CHROMIUM
