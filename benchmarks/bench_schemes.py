@@ -15,8 +15,10 @@ Run from the repository root:
 
 ``--against REF`` checks REF out into a temporary ``git worktree`` (removed
 afterwards).  ``--seeds 0-9`` adds seeded random drops to the paper drop.
-``--ref-json FILE`` reuses the reference half of an earlier ``--json`` output
-instead of running REF again (the file records the ref and its commit).
+``--ref-json FILE`` reuses the reference results of an earlier ``--json`` (or
+``--ref-only``) output for the drops it holds and runs REF only for the others
+(the file records the ref and its commit; the paper drop should always be run
+again, so that both versions of it are timed in the same run).
 """
 from __future__ import annotations
 
@@ -229,26 +231,29 @@ def main(argv=None) -> int:
             "dirty": bool(git("status", "--porcelain", "--untracked-files=no")),
             "schemes": schemes, "drops": drops}
     ref_rows = None
+    want = [(str(d), sc) for d in drops for sc in schemes]
     if args.ref_json:
         old = json.loads(Path(args.ref_json).read_text())
-        ref_rows = old["ref"]
-        info.update(ref=old["info"]["ref"], ref_commit=old["info"]["ref_commit"], ref_reused=args.ref_json)
-        if args.against and git("rev-parse", args.against) != info["ref_commit"]:
-            sys.exit(f"--ref-json holds {info['ref_commit']}, not {args.against}")
-        want = {(str(d), s) for d in drops for s in schemes}
-        have = {(str(r["drop"]), r["scheme"]) for r in ref_rows}
-        if not want <= have:
-            sys.exit(f"--ref-json lacks {sorted(want - have)[:5]} ...")
-        ref_rows = [r for r in ref_rows if (str(r["drop"]), r["scheme"]) in want]
-    elif args.against:
+        if args.against and git("rev-parse", args.against) != old["info"]["ref_commit"]:
+            sys.exit(f"--ref-json holds {old['info']['ref_commit']}, not {args.against}")
+        ref_rows = [r for r in old["ref"] if (str(r["drop"]), r["scheme"]) in set(want)]
+        info.update(ref=old["info"]["ref"], ref_commit=old["info"]["ref_commit"],
+                    ref_reused={"file": args.ref_json,
+                                "drops": sorted({str(r["drop"]) for r in ref_rows})})
+    have = {(str(r["drop"]), r["scheme"]) for r in ref_rows or []}
+    missing_drops = [d for d in drops if any((str(d), sc) not in have for sc in schemes)]
+    if args.against and missing_drops:
         info.update(ref=args.against, ref_commit=git("rev-parse", args.against))
         tmp = Path(tempfile.mkdtemp(prefix="thzuur-ref-"))
         wt = tmp / "tree"
         git("worktree", "add", "--detach", str(wt), args.against)
         try:
-            ref_rows = judge(run_tree(wt, schemes, drops, f"ref {args.against}"))
+            rows = judge(run_tree(wt, schemes, missing_drops, f"ref {args.against}"))
         finally:
             git("worktree", "remove", "--force", str(wt))
+        ref_rows = [r for r in ref_rows or [] if str(r["drop"]) not in map(str, missing_drops)] + rows
+    elif args.ref_json and missing_drops:
+        sys.exit(f"--ref-json lacks drops {missing_drops}; give --against to run them")
     if args.ref_only:
         if ref_rows is None:
             ap.error("--ref-only needs --against")

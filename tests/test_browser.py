@@ -67,6 +67,14 @@ def make_bad_pages(site: Path) -> None:
     js = PAGE.format(title="JS error", img="_images/red.png", link="a.html")
     js = js.replace("_static/mathjax/tex-chtml.js", "_static/no-mathjax/tex-chtml.js")
     (site / "bad_js.html").write_text(js.replace("</body>", "<script>undefinedFn();</script></body>"))
+    # a cell output as myst-nb renders a warning on stderr (and, in a.html's prose, a word
+    # such as "UserWarning:" outside any output is fine)
+    warn = PAGE.format(title="Warning", img="_images/red.png", link="a.html#top").replace(
+        "</body>", '<div class="cell_output docutils container"><div class="output stderr '
+        'highlight-myst-ansi notranslate"><div class="highlight"><pre><span></span>'
+        "/lib/bounds.py:12: RuntimeWarning: divide by zero encountered in divide\n  z = 1 / x\n"
+        "</pre></div></div></div></body>")
+    (site / "bad_warning.html").write_text(warn)
 
 
 WIDGET_PAGE = """<!DOCTYPE html>
@@ -117,7 +125,7 @@ def _subset(rep: bc.SiteReport, pages) -> bc.SiteReport:
 def test_every_page_is_opened(site_report):
     assert sorted(p.page for p in site_report.pages) == sorted(
         ["a.html", "b.html", "bad_img.html", "bad_link.html", "bad_anchor.html", "bad_js.html",
-         "widgets.html", "bad_widgets.html", "bad_external.html"])
+         "bad_warning.html", "widgets.html", "bad_widgets.html", "bad_external.html"])
     assert not site_report.ok
 
 
@@ -152,6 +160,13 @@ def test_js_error_and_untypeset_math_fail(site_report):
     assert "MathJax did not load" in fails
     assert "undefinedFn" in fails
     assert "no-mathjax/tex-chtml.js" in fails  # the failed local request is named
+
+
+def test_warning_in_a_cell_output_fails(site_report):
+    rep = _subset(site_report, ["bad_warning.html"])
+    assert not rep.ok
+    assert rep.failures and all(f.startswith("bad_warning.html: output:") for f in rep.failures)
+    assert any("RuntimeWarning: divide by zero" in f for f in rep.failures), rep.summary()
 
 
 def test_offline_widgets_render(site_report):

@@ -108,7 +108,8 @@ def test_reproduce_on_a_dask_cluster_survives_a_worker_kill(tmp_path):
         out, err = run.communicate(timeout=150)
         assert run.returncode == 0, err
         assert len(client.scheduler_info()["workers"]) == 1   # the other worker did the rest
-        assert "6 runs (0 from the cache)" in out
+        n_runs = 12  # fig2 needs fig4's default setup; both under each reading of C3
+        assert f"{n_runs} runs (0 from the cache)" in out
         assert t_kill < time.time()
     finally:
         if client is not None:

@@ -159,7 +159,8 @@ def test_every_sweep_point_has_a_feasible_initial_design(mode):
         d = initial_design(p)
         assert tl.check_constraints(d, p).feasible, p
     afpc = evaluate(initial_design(base), base, tl.paper_drop(base)).afpc
-    assert min(m.P_lim) > max(afpc, base.P_hover)  # P_lim above hover (168.5 W) and initial AFPC
+    assert min(m.P_lim) > afpc  # the initial design meets C9 at the lowest P_lim
+    assert min(m.P_lim) > R.lowest_flight_power(base)  # below it no path is feasible
 
 
 def test_default_mode_from_environment(monkeypatch):
@@ -192,6 +193,20 @@ def test_reproduce_tiny_writes_every_file(calls, tmp_path):
     assert summary["iterations"] == {"msee-mi": 2, "msee-seq": 2, "masr-seq": 2}
     assert set(summary["msee_mi_minus_initial_mbit_per_joule"]) == {"1", "8"}
     assert "masr_seq_msee_mbit_per_joule" in summary and summary["paper"]["iterations"]["msee-seq"] == 29
+    # both readings of C3: the default setup and Fig. 9 again with the shared budget
+    assert set(summary["c3_readings"]) == {"per-user", "sum"}
+    assert summary["c3_readings"]["sum"]["gain_pct_over_initial"]["msee-mi"] == pytest.approx(10.0)
+    for name in R.C3_SUM_FIGURES:
+        assert (out / f"{name}_sum.png").stat().st_size > 1000
+    assert not (out / "fig7_sum.png").exists()
+    claims = summary["claims"]
+    for c3 in R.C3_READINGS:
+        mine = [c for c in claims if c["c3_mode"] == c3]
+        assert len(mine) >= 12 and len({c["figure"] for c in mine}) >= 5
+    assert len({c["figure"] for c in claims}) >= 7
+    assert {c["verdict"] for c in claims} <= {"holds", "partly", "does not hold"}
+    for c in claims:
+        assert c["claim"] and c["evidence"] and isinstance(c["numbers"], dict)
     # a second reproduction reads everything from the cache
     s2 = R.reproduce(out, mode="tiny", progress=False, cache_dir=tmp_path / "cache",
                      figures=["fig2"])
@@ -260,3 +275,21 @@ def test_dask_local_cluster_matches_loky(tmp_path):
     assert not any(r["cache_hit"] for r in dask) and all(r["cache_hit"] for r in again)
     assert [r["drop"] for r in dask] == ["paper", 0, 1]
     assert len(list((tmp_path / "d" / "initial").glob("*.json"))) == 3
+
+
+def test_second_reading_of_c3_is_cheap_and_only_for_its_figures():
+    """The shared-budget reading adds only the default setup and Fig. 9's sweep."""
+    for mode in R.MODES:
+        one = R.all_jobs(mode, readings=("per-user",))
+        both = R.all_jobs(mode)
+        extra = [j for j in both if j not in set(one)]
+        assert all(j.params.c3_mode == "sum" for j in extra)
+        m = R.MODES[mode]
+        assert len(extra) == len(R.ALL_SCHEMES) * len(set(m.c3_sum_p_ave or m.p_ave) | {1.0})
+        assert {1.0, 8.0} <= set(m.c3_sum_p_ave or m.p_ave)
+    runs = R.figure_runs("fig9", "full", c3_mode="sum")
+    assert {j.params.c3_mode for _, j in runs} == {"sum"}
+    with pytest.raises(ValueError, match="not run under"):
+        R.figure_runs("fig7", "full", c3_mode="sum")
+    with pytest.raises(ValueError, match="c3_mode must be"):
+        R.figure_runs("fig2", "full", c3_mode="bogus")

@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 import thzuur_lib as tl
+from thzuur_lib import bcd
 from thzuur_lib import schemes as sch
 from thzuur_lib import widgets as wd
 
@@ -183,3 +184,45 @@ def test_panel_invalid_setting_and_failure(counting, monkeypatch):
     assert pan.key() not in pan.cache
     with pytest.raises(ValueError, match="unknown scheme"):
         pan.set(scheme="nope")
+
+
+def test_panel_bar_follows_the_driver_and_tqdm_is_restored(monkeypatch):
+    """The panel stands in for bcd's tqdm during a run only, also when the run fails."""
+    original = bcd.tqdm
+
+    def stepping(params, ue, progress=False):
+        with bcd.tqdm(total=5, desc="stepping", disable=not progress, leave=False) as bar:
+            for i in range(3):
+                bar.update(1)
+                bar.set_postfix({"msee": f"{i + 1:.3f}", "block": "p1"})
+                assert bcd.tqdm is not original  # the panel's stand-in, during the run
+                assert pan._bar.value == i + 1 and pan._bar.max == 5
+                assert f"MSEE {i + 1:.3f}" in pan._bar_text.value
+        raise RuntimeError("solver exploded")
+
+    monkeypatch.setitem(sch.SCHEMES, "stepping", stepping)
+    pan = wd.OptimisationPanel(SMALL, scheme="stepping")
+    assert pan.run() is None and "solver exploded" in pan.message
+    assert bcd.tqdm is original
+    assert [t for t in pan.progress_trace if "/" in t[2]] == [(1, 5, "1/5"), (2, 5, "2/5"), (3, 5, "3/5")]
+    assert pan._bar.description == "failed"
+
+
+def test_panel_runs_the_paper_setup_with_a_moving_bar():
+    """The default panel is the paper's setup (N = 100, K = 5); one MSEE-Seq run on it."""
+    original = bcd.tqdm
+    pan = wd.OptimisationPanel(scheme="msee-seq")
+    assert pan.params == tl.Params() and (pan.params.N, pan.params.K) == (100, 5)
+    res = pan.run()
+    assert res.report.feasible and res.params.N == 100 and res.ue.shape == (5, 2)
+    assert res.metrics.msee > res.msee_history[0]  # the optimisation gained
+    steps = [t for t in pan.progress_trace if "/" in t[2]]
+    # one bar step per block step of the driver, against one fixed cap
+    assert [v for v, _, _ in steps] == list(range(1, len(res.records) + 1))
+    cap = steps[0][1]
+    assert all(m == cap for _, m, _ in steps) and len(res.records) < cap
+    assert pan._bar.value == pan._bar.max and pan._bar.description == "done"
+    assert f"{len(res.records)} iterations" in pan._bar_text.value
+    assert bcd.tqdm is original  # restored after the run
+    print(f"\npanel, paper setup, msee-seq: {res.wall_s:.1f} s, MSEE {res.metrics.msee:.3f} Mbit/J, "
+          f"{len(res.records)} block steps")

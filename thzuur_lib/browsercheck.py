@@ -14,6 +14,10 @@ Playwright, and reports for each page:
 * stored ipywidgets views that the widget manager did not render (a page
   with ``application/vnd.jupyter.widget-view+json`` scripts must get a
   rendered ``.widget-subarea`` for each);
+* Python warnings, tracebacks and stderr streams in cell outputs (a
+  ``cell_output`` block holding ``SomethingWarning:``, ``Traceback (most
+  recent call last)`` or an ``output stderr`` / ``traceback`` element): a
+  reader must never meet them (``outputs``);
 * requests to any host other than the local server, on every page: they are
   blocked (the site must work offline: the book ships its own MathJax and its
   own widget manager) and each is a failure (``external``).
@@ -36,6 +40,7 @@ import contextlib
 import functools
 import http.server
 import os
+import re
 import socket
 import sys
 import threading
@@ -90,6 +95,69 @@ class _Links(HTMLParser):
             self.widget_views += 1
 
 
+_VOID = {"area", "base", "br", "col", "embed", "hr", "img", "input", "link", "meta", "source",
+         "track", "wbr"}
+_OUTPUT_CLASSES = ("cell_output", "output_area")
+_BAD_OUTPUT = re.compile(r"\b[A-Z]\w*Warning: |Traceback \(most recent call last\)")
+
+
+class _Outputs(HTMLParser):
+    """Text of each cell output block of a page, and its stderr / traceback elements."""
+
+    def __init__(self):
+        super().__init__(convert_charrefs=True)
+        self.stack: list[str] = []
+        self.inside: int | None = None
+        self.buf: list[str] = []
+        self.blocks: list[str] = []
+        self.streams: list[str] = []
+        self._stream: int | None = None
+        self._sbuf: list[str] = []
+
+    def handle_starttag(self, tag, attrs):
+        if tag in _VOID:
+            return
+        cls = (dict(attrs).get("class") or "").split()
+        self.stack.append(tag)
+        if self.inside is None and any(c in cls for c in _OUTPUT_CLASSES):
+            self.inside, self.buf = len(self.stack), []
+        elif self.inside is not None and self._stream is None and (
+                "stderr" in cls or "traceback" in cls):
+            self._stream, self._sbuf = len(self.stack), []
+
+    def handle_endtag(self, tag):
+        if tag in _VOID or tag not in self.stack:
+            return
+        while self.stack and self.stack.pop() != tag:
+            pass
+        if self._stream is not None and len(self.stack) < self._stream:
+            self.streams.append("".join(self._sbuf).strip())
+            self._stream = None
+        if self.inside is not None and len(self.stack) < self.inside:
+            self.blocks.append("".join(self.buf))
+            self.inside = None
+
+    def handle_data(self, data):
+        if self.inside is not None:
+            self.buf.append(data)
+        if self._stream is not None:
+            self._sbuf.append(data)
+
+
+def _check_outputs(page: Path) -> list[str]:
+    """Warnings, tracebacks and stderr streams shown in the cell outputs of ``page``."""
+    p = _Outputs()
+    p.feed(page.read_text(encoding="utf-8", errors="replace"))
+    found = [f"stderr/traceback output: {t[:160]!r}" for t in p.streams]
+    for text in p.blocks:
+        for m in _BAD_OUTPUT.finditer(text):
+            line_start = text.rfind("\n", 0, m.start()) + 1
+            line_end = text.find("\n", m.end())
+            line = text[line_start:line_end if line_end >= 0 else None].strip()
+            found.append(f"warning or traceback in a cell output: {line[:160]!r}")
+    return list(dict.fromkeys(found))
+
+
 @functools.lru_cache(maxsize=None)
 def _parse(path: str) -> _Links:
     p = _Links()
@@ -138,6 +206,7 @@ class PageReport:
     images: list = field(default_factory=list)
     links: list = field(default_factory=list)
     widgets: list = field(default_factory=list)
+    outputs: list = field(default_factory=list)
     external: list = field(default_factory=list)
     notes: list = field(default_factory=list)
     n_math: int = 0
@@ -151,7 +220,8 @@ class PageReport:
     def failures(self) -> list:
         return ([f"JS error: {e}" for e in self.js_errors] + [f"math: {e}" for e in self.math]
                 + [f"image: {e}" for e in self.images] + [f"link: {e}" for e in self.links]
-                + [f"widgets: {e}" for e in self.widgets])
+                + [f"widgets: {e}" for e in self.widgets]
+                + [f"output: {e}" for e in self.outputs])
 
     @property
     def ok(self) -> bool:
@@ -376,6 +446,7 @@ def _check_page(context, base_url: str, root: Path, page_path: Path, timeout_s: 
     finally:
         page.close()
     rep.links = _check_links(root, page_path)
+    rep.outputs = _check_outputs(page_path)
     rep.seconds = time.perf_counter() - t0
     return rep
 

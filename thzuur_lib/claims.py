@@ -212,7 +212,7 @@ def _f3_smooth(res):
     below = [acc[s] < acc["masr-seq"] for s in JOINT]
     v = HOLDS if all(below) else PARTLY if any(below) else FAILS
     return v, {"mean_acceleration_mps2": {s: _r(a, 3) for s, a in acc.items()}}, \
-        "mean |acceleration| " + ", ".join(f"{s} {a:.2f}" for s, a in acc.items()) + " m/s^2"
+        "mean acceleration magnitude " + ", ".join(f"{s} {a:.2f}" for s, a in acc.items()) + " m/s^2"
 
 
 # -------------------------------------------------------------------- Fig. 4
@@ -286,7 +286,7 @@ def _f4_dip(res):
     i = int(np.argmin(a))
     fell = a[0] - a[i] > NOISE * a[0]
     rose = a[-1] - a[i] > NOISE * a[i]
-    v = HOLDS if (0 < i < len(a) - 1 and fell and rose) else PARTLY if (fell or rose) else FAILS
+    v = HOLDS if (0 < i < len(a) - 1 and fell and rose) else PARTLY if fell else FAILS
     return v, {"afpc_start_w": _r(a[0], 2), "afpc_min_w": _r(a[i], 2), "min_at_iteration": i,
                "afpc_final_w": _r(a[-1], 2), "iterations": len(a) - 1}, \
         f"AFPC {a[0]:.1f} W at the start, {a[i]:.1f} W at iteration {i}, {a[-1]:.1f} W at the end"
@@ -573,15 +573,19 @@ def _f10_rises(res):
         ratios = [_afpcr(r) for _, r in pts]  # P_lim ascending, so AFPCR should fall
         afpc = [float(r["afpc_w"]) for _, r in pts]
         bad = sum(1 for a, b in zip(ratios, ratios[1:]) if b >= a)
+        lim = pts[0][0]
         out[s] = {"afpcr": [_r(x) for x in ratios], "afpc_span_w": _r(max(afpc) - min(afpc), 3),
-                  "binds_at_lowest_P_lim": bool(afpc[0] >= pts[0][0] * (1 - 1e-3))}
+                  "binds_at_lowest_P_lim": bool(abs(afpc[0] - lim) <= 1e-3 * lim),
+                  "exceeds_lowest_P_lim": bool(afpc[0] > lim * (1 + 1e-3))}
         verdicts.append(HOLDS if bad == 0 else PARTLY if ratios[0] > ratios[-1] else FAILS)
     binding = [s for s, o in out.items() if o["binds_at_lowest_P_lim"]]
+    over = [s for s, o in out.items() if o["exceeds_lowest_P_lim"]]
     span = max(o["afpc_span_w"] for o in out.values())
     return _worst(verdicts), {"P_lim_w": [x for x, _ in next(iter(sw.values()))], **out}, \
-        (f"AFPC changes by at most {span:.2f} W over the sweep, so AFPCR is close to AFPC / P_lim "
-         "with a constant AFPC; " + ("P_lim binds at its lowest value for " + ", ".join(binding)
-                                     if binding else "P_lim never binds"))
+        (f"AFPC changes by at most {span:.2f} W over the sweep (AFPCR then falls as 1 / P_lim); "
+         + ("P_lim binds at its lowest value for " + ", ".join(binding)
+            if binding else "P_lim never binds")
+         + ("; above the lowest P_lim: " + ", ".join(over) if over else ""))
 
 
 # ------------------------------------------------------------------ registry
@@ -611,7 +615,7 @@ CLAIMS = [
           "holds if every T below 2 pi R_u / v_max starts on the piriform and every other T on "
           "the circle", _f3_start),
     Claim("fig3-smoother", "fig3", "At T = 10 s the MSEE trajectories are smoother than MASR-Seq's.",
-          "holds if MSEE-MI and MSEE-Seq have a lower mean |acceleration| than MASR-Seq; partly "
+          "holds if MSEE-MI and MSEE-Seq have a lower mean acceleration magnitude than MASR-Seq; partly "
           "if one does", _f3_smooth),
     Claim("fig4-monotone", "fig4",
           "For the MSEE schemes MASR does not decrease and AFPC does not increase over iterations.",
@@ -625,7 +629,7 @@ CLAIMS = [
           "joint MSEE designs'.", "holds if it is below both", _f4_msee),
     Claim("fig4-masr-dip", "fig4", "MASR-Seq's AFPC first falls, then rises until convergence.",
           "holds if the AFPC minimum is inside the run and both ends are more than 0.5 % above it; "
-          "partly if only one end is", _f4_dip),
+          "partly if it falls but does not rise again", _f4_dip),
     Claim("fig4-masr-iterations", "fig4", "MASR-Seq needs the most iterations (36 against 29 and 12).",
           "holds if it needs more than both joint designs, partly if more than one", _f4_iter),
     Claim("fig5-fast-start", "fig5",
@@ -704,13 +708,10 @@ def evaluate_claims(results: dict, c3_mode: str = "per-user") -> list:
 def claims_table(claims: list, figure: str | None = None) -> str:
     """A Markdown table of claims (one figure, or all), both readings side by side."""
     rows: dict = {}
-    modes = []
+    modes = list(dict.fromkeys(c["c3_mode"] for c in claims))
     for c in claims:
-        if figure is not None and c["figure"] != figure:
-            continue
-        rows.setdefault(c["id"], {"claim": c["claim"]})[c["c3_mode"]] = c
-        if c["c3_mode"] not in modes:
-            modes.append(c["c3_mode"])
+        if figure is None or c["figure"] == figure:
+            rows.setdefault(c["id"], {"claim": c["claim"]})[c["c3_mode"]] = c
     head = "| claim | " + " | ".join(f"C3 {m}" for m in modes) + " |"
     lines = [head, "|---|" + "---|" * len(modes)]
     for cid, row in rows.items():

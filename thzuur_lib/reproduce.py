@@ -18,6 +18,12 @@ paper quotes beside ours).
   files, so a change to the model or a solver invalidates old runs.  The cache
   lives in ``$THZUUR_CACHE`` or ``.cache/thzuur`` under the repository root.
 * :func:`run_many` runs many jobs with a tqdm progress bar.
+* Both readings of C3 (:data:`C3_READINGS`): everything runs with one budget
+  per user; the figures of :data:`C3_SUM_FIGURES` (the default setup and
+  Fig. 9) also run with the printed shared budget, drawn as ``figN_sum.png``.
+* ``summary.json`` holds the headline numbers under each reading
+  (``c3_readings``) and the verdicts of every claim of Section IV
+  (``claims``, from :mod:`thzuur_lib.claims`).
 
 Command line: ``python -m thzuur_lib reproduce --out DIR [--jobs J]
 [--mode full|reduced|tiny] [--backend loky|dask] [--scheduler ADDR]
@@ -49,7 +55,8 @@ __all__ = [
     "PAPER_VALUES", "default_mode", "default_cache_dir", "source_hash", "cache_key",
     "run_cached", "run_many", "figure_runs", "all_jobs", "params_from_dict",
     "figure_2", "figure_3", "figure_4", "figure_5", "figure_6", "figure_7", "figure_8",
-    "figure_9", "figure_10", "montecarlo_table", "summary_numbers", "reproduce",
+    "figure_9", "figure_10", "lowest_flight_power", "C3_READINGS", "C3_SUM_FIGURES",
+    "montecarlo_table", "summary_numbers", "reproduce",
     "add_reproduce_parser", "cmd_reproduce", "CacheCorruptionWarning",
 ]
 
@@ -69,9 +76,13 @@ PAPER_VALUES = {
 
 _LABELS = {"initial": "Initial", "msee-mi": "MSEE-MI", "msee-seq": "MSEE-Seq",
            "msee-ftrj": "MSEE-FTrj", "msee-fpow": "MSEE-FPow", "masr-seq": "MASR-Seq"}
-_STYLE = {"initial": ("k", ":"), "msee-mi": ("tab:blue", "-"), "msee-seq": ("tab:orange", "--"),
+_STYLE = {"initial": ("0.55", "-"), "msee-mi": ("tab:blue", "-"), "msee-seq": ("tab:orange", "--"),
           "msee-ftrj": ("tab:green", "-."), "msee-fpow": ("tab:purple", "-"),
           "masr-seq": ("tab:red", "--")}
+#: Markers tell apart curves that lie on top of each other (MSEE-MI and
+#: MSEE-Seq; the initial design and MSEE-FTrj, which flies the initial path).
+_MARKER = {"initial": None, "msee-mi": "o", "msee-seq": "s", "msee-ftrj": "^",
+           "msee-fpow": "v", "masr-seq": "D"}
 
 
 # ---------------------------------------------------------------------- jobs
@@ -123,6 +134,8 @@ class ModeSpec:
     seeds: tuple
     base: tuple = ()  # Params changes applied to every run, as (name, value) pairs
     description: str = ""
+    #: p_ave points of Fig. 9 under the second reading of C3 (empty: the same as p_ave)
+    c3_sum_p_ave: tuple = ()
 
     def base_params(self) -> Params:
         return Params().replace(**dict(self.base))
@@ -134,16 +147,17 @@ MODES = {
         a_f=(0.005, 0.01, 0.015, 0.025),
         T=(7.0, 8.0, 9.0, 10.0, 12.0),
         p_ave=(1.0, 2.0, 4.0, 8.0),
-        P_lim=(170.0, 185.0, 200.0, 230.0),
+        P_lim=(145.0, 160.0, 200.0, 230.0),
         seeds=tuple(range(10)),
-        description="the paper's sweep ranges (4 or 5 points each), Table 1 network, 10 seeded drops"),
+        description="the paper's sweep ranges (4 or 5 points each), Table 1 network, 10 seeded drops",
+        c3_sum_p_ave=(1.0, 8.0)),
     "reduced": ModeSpec(
         name="reduced", fig3_T=(7.0, 10.0), a_f=(0.005, 0.025), T=(7.0, 10.0),
-        p_ave=(1.0, 8.0), P_lim=(170.0, 200.0), seeds=(0, 1, 2),
+        p_ave=(1.0, 8.0), P_lim=(145.0, 200.0), seeds=(0, 1, 2),
         description="2 points per sweep, Table 1 network, 3 seeded drops (CI)"),
     "tiny": ModeSpec(
         name="tiny", fig3_T=(7.0,), a_f=(0.005, 0.025), T=(7.0, 10.0),
-        p_ave=(1.0, 8.0), P_lim=(170.0, 200.0), seeds=(0, 1),
+        p_ave=(1.0, 8.0), P_lim=(150.0, 200.0), seeds=(0, 1),
         base=(("K", 3), ("dt", 0.2)),
         description="K = 3 users, dt = 0.2 s, 1-2 points per sweep, 2 drops (tests)"),
 }
@@ -218,9 +232,19 @@ FIGURES = {
         lambda m: _sweep_runs(m, "p_ave", m.p_ave, lambda p, x: p.with_network_power(float(x)))),
     "fig10": FigureSpec(
         "fig10", "AFPCR = AFPC / P_lim against P_lim",
-        "every scheme for each P_lim of the mode (170 .. 230 W in full)",
+        "every scheme for each P_lim of the mode (145 .. 230 W in full: the lowest is just "
+        "above the initial design's AFPC, which C9 needs; below lowest_flight_power no path "
+        "is feasible)",
         lambda m: _sweep_runs(m, "P_lim", m.P_lim, lambda p, x: p.replace(P_lim=float(x)))),
 }
+
+
+#: The two readings of C3 (``Params.c3_mode``): one budget per user (the
+#: library's default) and the printed shared budget.
+C3_READINGS = ("per-user", "sum")
+#: Figures also run under the second reading ("sum"): the default setup's
+#: figures (their runs are the six default-setup runs) and Fig. 9's sweep.
+C3_SUM_FIGURES = ("fig2", "fig4", "fig5", "fig6", "fig9")
 
 
 def _montecarlo_runs(m: ModeSpec) -> list:
@@ -229,31 +253,52 @@ def _montecarlo_runs(m: ModeSpec) -> list:
             for seed in m.seeds for s in ALL_SCHEMES]
 
 
-def figure_runs(name: str, mode: str | None = None) -> list:
-    """``[(labels, Job), ...]`` that figure ``name`` (or ``"montecarlo"``) needs."""
+def figure_runs(name: str, mode: str | None = None, c3_mode: str = "per-user") -> list:
+    """``[(labels, Job), ...]`` that figure ``name`` (or ``"montecarlo"``) needs.
+
+    ``c3_mode="sum"`` gives the same runs under the printed reading of C3
+    (only for the figures of :data:`C3_SUM_FIGURES`)."""
     m = _mode(mode)
+    if c3_mode not in C3_READINGS:
+        raise ValueError(f"c3_mode must be one of {C3_READINGS}, got {c3_mode!r}")
     if name == "montecarlo":
-        return _montecarlo_runs(m)
-    if name not in FIGURES:
+        runs = _montecarlo_runs(m)
+    elif name not in FIGURES:
         raise ValueError(f"unknown figure {name!r}; choose one of {', '.join(FIGURES)} "
                          "or 'montecarlo'")
-    return FIGURES[name].runs(m)
+    elif c3_mode != "per-user" and name == "fig9" and m.c3_sum_p_ave:
+        runs = FIGURES[name].runs(dataclasses.replace(m, p_ave=tuple(m.c3_sum_p_ave)))
+    else:
+        runs = FIGURES[name].runs(m)
+    if c3_mode == "per-user":
+        return runs
+    if name not in C3_SUM_FIGURES:
+        raise ValueError(f"{name} is not run under c3_mode={c3_mode!r}; only "
+                         f"{', '.join(C3_SUM_FIGURES)} are")
+    return [(lab, Job(job.scheme, job.params.replace(c3_mode=c3_mode), job.drop))
+            for lab, job in runs]
 
 
-def all_jobs(mode: str | None = None, figures: Iterable[str] | None = None) -> list:
-    """Every distinct Job of the chosen figures (all, and the Monte Carlo table)."""
+def all_jobs(mode: str | None = None, figures: Iterable[str] | None = None,
+             readings: Sequence[str] = C3_READINGS) -> list:
+    """Every distinct Job of the chosen figures (all, and the Monte Carlo table),
+    under each reading of C3 in ``readings`` (the second one only for
+    :data:`C3_SUM_FIGURES`)."""
     names = list(FIGURES) + ["montecarlo"] if figures is None else list(figures)
     seen, out = set(), []
-    for n in names:
-        for _, job in figure_runs(n, mode):
-            if job not in seen:
-                seen.add(job)
-                out.append(job)
+    for c3 in readings:
+        for n in names:
+            if c3 != "per-user" and n not in C3_SUM_FIGURES:
+                continue
+            for _, job in figure_runs(n, mode, c3_mode=c3):
+                if job not in seen:
+                    seen.add(job)
+                    out.append(job)
     return out
 
 
 # --------------------------------------------------------------------- cache
-_SOURCE_EXCLUDE = {"reproduce.py", "plotting.py", "cli.py", "__main__.py", "widgets.py", "exercises.py", "browsercheck.py", "stress.py"}
+_SOURCE_EXCLUDE = {"reproduce.py", "plotting.py", "cli.py", "__main__.py", "widgets.py", "exercises.py", "browsercheck.py", "stress.py", "claims.py"}
 
 
 @functools.lru_cache(maxsize=None)
@@ -624,9 +669,32 @@ def _order(schemes) -> list:
     return [s for s in ALL_SCHEMES if s in schemes] + [s for s in schemes if s not in ALL_SCHEMES]
 
 
-def _line(ax, scheme, x, y, **kw):
+def _line(ax, scheme, x, y, markers: bool = True, **kw):
+    """One scheme's curve.  The initial design is a wide grey band under the
+    others (MSEE-FTrj keeps its trajectory, so their curves coincide in
+    Figs. 3, 5 and 10); the other schemes get a marker every few points."""
     color, ls = _STYLE.get(scheme, (None, "-"))
-    return ax.plot(x, y, color=color, ls=ls, label=_LABELS.get(scheme, scheme), **kw)
+    kw.pop("marker", None)
+    if scheme == "initial":
+        kw = {**kw, "lw": 5.0, "alpha": 0.45, "zorder": 1, "solid_capstyle": "round"}
+        label = "Initial (grey band)"
+    else:
+        label = _LABELS.get(scheme, scheme)
+        if markers and _MARKER.get(scheme):
+            n = len(x)
+            kw = {"marker": _MARKER[scheme], "ms": 4, "markevery": max(1, n // 8),
+                  "zorder": 2, **kw}
+    return ax.plot(x, y, color=color, ls=ls, label=label, **kw)
+
+
+def _legend_below(fig, axes, ncol=3, **kw):
+    """One legend for the whole figure, under the panels (never over a curve)."""
+    seen = {}
+    for ax in axes:
+        for h, lab in zip(*ax.get_legend_handles_labels()):
+            seen.setdefault(lab, h)
+    fig.legend(list(seen.values()), list(seen), loc="upper center", ncol=ncol, fontsize=8,
+               bbox_to_anchor=(0.5, 0.0), frameon=False, **kw)
 
 
 def _time_axis(r: dict) -> tuple[Params, np.ndarray]:
@@ -642,7 +710,7 @@ def figure_2(entries, fig=None, csv_path=None, mode=None):
     for s, items in sorted(_by_scheme(entries).items(), key=lambda kv: _order([kv[0]])):
         for _, r in items:
             h = [float(x) for x in r["msee_history"]]
-            _line(ax, s, np.arange(len(h)), h, marker=".")
+            _line(ax, s, np.arange(len(h)), h, markevery=1)
             rows += [(s, i, v) for i, v in enumerate(h)]
     from matplotlib.ticker import MaxNLocator
     ax.xaxis.set_major_locator(MaxNLocator(integer=True))
@@ -650,7 +718,7 @@ def figure_2(entries, fig=None, csv_path=None, mode=None):
     ax.set_ylabel("MSEE (Mbit/J)")
     ax.set_title("Convergence of the MSEE schemes")
     ax.grid(alpha=0.3)
-    ax.legend()
+    ax.legend(fontsize=8, loc="lower right")
     _mark_mode(fig, mode)
     _write_csv(csv_path, ["scheme", "iteration", "msee_mbit_per_joule"], rows, mode)
     return fig
@@ -660,7 +728,9 @@ def figure_3(entries, fig=None, csv_path=None, mode=None):
     """Fig. 3: the trajectories of every scheme, one panel per mission time T."""
     from .plotting import plot_geometry
     Ts = sorted({labels["T"] for labels, _ in entries})
-    fig, axes = _fig(fig, 1, len(Ts), figsize=(5.2 * len(Ts) + 2.5, 5.0), squeeze=False)
+    ncols = 1 if len(Ts) <= 1 else 2  # two panels a row: legible at the book's column width
+    nrows = max(1, math.ceil(len(Ts) / ncols))
+    fig, axes = _fig(fig, nrows, ncols, figsize=(3.7 * ncols, 3.7 * nrows), squeeze=False)
     rows = []
     for ax, T in zip(axes, Ts):
         items = [(lab, r) for lab, r in entries if lab["T"] == T]
@@ -668,17 +738,33 @@ def figure_3(entries, fig=None, csv_path=None, mode=None):
         p = params_from_dict(r0["params"])
         ue = np.asarray(r0["ue"], dtype=float)
         plot_geometry(ax, p, ue, None, annotate=True)
+        if ax.get_legend() is not None:
+            ax.get_legend().remove()
         for s in _order([lab["scheme"] for lab, _ in items]):
             r = next(r for lab, r in items if lab["scheme"] == s)
             q = np.asarray(r["design"]["q"], dtype=float)
-            _line(ax, s, q[:, 0], q[:, 1], lw=1.3)
+            _line(ax, s, q[:, 0], q[:, 1], lw=1.2, markers=False)
             rows += [(T, s, n + 1, x, y) for n, (x, y) in enumerate(q.tolist())]
         rows += [(T, "UE", k + 1, x, y) for k, (x, y) in enumerate(ue.tolist())]
         rows.append((T, "BS", 0, *map(float, p.q_b)))
-        ax.set_title(f"T = {T:g} s ({r0['design_meta'].get('path', 'path')} start)")
-        ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=7)
+        ax.set_title(f"T = {T:g} s ({r0['design_meta'].get('path', 'path')} start)", fontsize=10)
+        ax.tick_params(labelsize=8)
+        if list(axes).index(ax) % ncols:
+            ax.set_ylabel("")
     _mark_mode(fig, mode)
     fig.tight_layout()
+    spare = list(axes)[len(Ts):]
+    for ax in spare:
+        ax.set_axis_off()
+    if spare:  # the legend goes into the empty panel
+        seen = {}
+        for ax in axes[:len(Ts)]:
+            for h, lab in zip(*ax.get_legend_handles_labels()):
+                seen.setdefault(lab, h)
+        spare[0].legend(list(seen.values()), list(seen), loc="center", fontsize=8,
+                        frameon=False)
+    else:
+        _legend_below(fig, axes[:len(Ts)], ncol=3)
     _write_csv(csv_path, ["T_s", "series", "n", "x_m", "y_m"], rows, mode)
     return fig
 
@@ -687,7 +773,7 @@ def figure_4(entries, fig=None, csv_path=None, mode=None):
     """Fig. 4: MASR (bps/Hz) and AFPC (W) against the iteration index.
 
     Iteration 0 is the start (the initial design's figures)."""
-    fig, (ax1, ax2) = _fig(fig, 1, 2, figsize=(11, 4.2))
+    fig, (ax1, ax2) = _fig(fig, 1, 2, figsize=(8.5, 3.8))
     groups = _by_scheme(entries)
     start = groups.get("initial", [(None, None)])[0][1]
     rows = []
@@ -700,8 +786,8 @@ def figure_4(entries, fig=None, csv_path=None, mode=None):
             masr0, afpc0 = math.nan, math.nan
         masr = [masr0] + [float(rec["masr"]) for rec in r["records"]]
         afpc = [afpc0] + [float(rec["afpc"]) for rec in r["records"]]
-        _line(ax1, s, it, masr, marker=".")
-        _line(ax2, s, it, afpc, marker=".")
+        _line(ax1, s, it, masr)
+        _line(ax2, s, it, afpc)
         rows += [(s, i, a, b) for i, a, b in zip(it, masr, afpc)]
     if start is not None and rows:
         p = params_from_dict(start["params"])
@@ -712,9 +798,9 @@ def figure_4(entries, fig=None, csv_path=None, mode=None):
     for ax in (ax1, ax2):
         ax.xaxis.set_major_locator(MaxNLocator(integer=True))
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=8)
     _mark_mode(fig, mode)
     fig.tight_layout()
+    _legend_below(fig, (ax1, ax2), ncol=6)
     _write_csv(csv_path, ["scheme", "iteration", "masr_bps_per_hz", "afpc_w"], rows, mode)
     return fig
 
@@ -722,7 +808,7 @@ def figure_4(entries, fig=None, csv_path=None, mode=None):
 def figure_5(entries, fig=None, csv_path=None, mode=None):
     """Fig. 5: speed ||v[n]|| (m/s) and flight power P_f[n] (W) against time."""
     from .power import flight_power
-    fig, (ax1, ax2) = _fig(fig, 2, 1, figsize=(7, 6.5), sharex=True)
+    fig, (ax1, ax2) = _fig(fig, 2, 1, figsize=(7, 6.0), sharex=True)
     groups = _by_scheme(entries)
     rows = []
     for s in _order(groups):
@@ -738,9 +824,9 @@ def figure_5(entries, fig=None, csv_path=None, mode=None):
     ax2.set(xlabel="time (s)", ylabel="flight power (W)")
     for ax in (ax1, ax2):
         ax.grid(alpha=0.3)
-    ax1.legend(fontsize=8, ncol=2)
     _mark_mode(fig, mode)
     fig.tight_layout()
+    _legend_below(fig, (ax1, ax2), ncol=3)
     _write_csv(csv_path, ["scheme", "n", "t_s", "speed_mps", "flight_power_w"], rows, mode)
     return fig
 
@@ -752,9 +838,10 @@ def figure_6(entries, fig=None, csv_path=None, mode=None):
     curve on the right axis."""
     groups = _by_scheme(entries)
     names = _order(groups)
-    ncols = min(3, max(1, len(names)))
+    ncols = min(2, max(1, len(names)))
     nrows = int(math.ceil(len(names) / ncols))
-    fig, axes = _fig(fig, nrows, ncols, figsize=(5.0 * ncols, 3.6 * nrows), squeeze=False)
+    fig, axes = _fig(fig, nrows, ncols, figsize=(4.4 * ncols, 2.7 * nrows), sharex=True,
+                     squeeze=False)
     rows = []
     for ax, s in zip(axes, names):
         r = groups[s][0][1]
@@ -770,42 +857,59 @@ def figure_6(entries, fig=None, csv_path=None, mode=None):
         ax.plot(t, pk_s, color="tab:red", label="$p_k$ (scheduled UE)")
         ax.plot(t, pu, color="tab:blue", label="$p_u$ (relay)")
         ax.plot(t, pb, color="k", ls="--", label="$p_b$ (jamming)")
-        ax.set(title=_LABELS.get(s, s), xlabel="time (s)", ylabel="power (W)")
+        ax.set_title(_LABELS.get(s, s), fontsize=10)
+        ax.set_ylabel("power (W)", fontsize=8)
+        if ax in axes[-ncols:]:
+            ax.set_xlabel("time (s)", fontsize=8)
+        ax.tick_params(labelsize=7)
         ax.grid(alpha=0.3)
         ax2 = ax.twinx()
-        ax2.step(t, user, where="mid", color="tab:green", alpha=0.5, lw=1.0)
+        ax2.step(t, user, where="mid", color="tab:green", alpha=0.6, lw=1.0,
+                 label="scheduled UE (right axis; 0 = none)")
         ax2.set_ylim(-0.3, zeta.shape[1] + 0.5)
         ax2.set_yticks(range(zeta.shape[1] + 1))
-        ax2.set_ylabel("scheduled UE", color="tab:green")
+        ax2.tick_params(labelsize=7, colors="tab:green")
+        ax2.set_ylabel("UE", color="tab:green", fontsize=8)
         if ax is axes[0]:
-            ax.legend(fontsize=7, loc="upper right")
+            handles = ax.get_legend_handles_labels()[0] + ax2.get_legend_handles_labels()[0]
         rows += [(s, n + 1, tt, int(u), a, b, c)
                  for n, (tt, u, a, b, c) in enumerate(zip(t, user, pk_s, pu, pb))]
     for ax in axes[len(names):]:
         ax.set_visible(False)
     _mark_mode(fig, mode)
     fig.tight_layout()
+    if names:
+        fig.legend(handles, [h.get_label() for h in handles], loc="upper center", ncol=2,
+                   fontsize=8, bbox_to_anchor=(0.5, 0.0), frameon=False)
     _write_csv(csv_path, ["scheme", "n", "t_s", "scheduled_ue", "pk_scheduled_w", "pu_w", "pb_w"],
                rows, mode)
     return fig
 
 
-def _sweep_figure(entries, xname, xlabel, ylabel, title, value, fig, csv_path, mode, extra=None):
-    fig, (ax,) = _fig(fig)
+def _sweep_figure(entries, xname, xlabel, ylabel, title, value, fig, csv_path, mode, extra=None,
+                  logx=False):
+    fig, (ax,) = _fig(fig, figsize=(6.4, 4.0))
     groups = _by_scheme(entries)
     rows = []
     for s in _order(groups):
         pts = sorted(((lab[xname], r) for lab, r in groups[s]), key=lambda xr: xr[0])
         xs = [x for x, _ in pts]
         ys = [value(r) for _, r in pts]
-        _line(ax, s, xs, ys, marker="o", ms=4)
+        _line(ax, s, xs, ys, markevery=1)
         rows += [(x, s, y, bool(r["feasible"]), _iterations(r), r["afpc_w"],
                   *(extra(r) if extra else ())) for (x, r), y in zip(pts, ys)]
     ax.set(xlabel=xlabel, ylabel=ylabel, title=title)
+    if logx:
+        from matplotlib.ticker import FixedLocator, NullFormatter, ScalarFormatter
+        xs_all = sorted({lab[xname] for lab, _ in entries})
+        ax.set_xscale("log", base=2)
+        ax.xaxis.set_major_locator(FixedLocator(xs_all))
+        ax.xaxis.set_major_formatter(ScalarFormatter())
+        ax.xaxis.set_minor_formatter(NullFormatter())
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
     _mark_mode(fig, mode)
     fig.tight_layout()
+    _legend_below(fig, (ax,), ncol=3)
     return fig, rows
 
 
@@ -832,10 +936,18 @@ def figure_9(entries, fig=None, csv_path=None, mode=None):
     """Fig. 9: MSEE (Mbit/J) against the average network power p_ave (W)."""
     fig, rows = _sweep_figure(entries, "p_ave", "average network power $p^{ave}$ (W)",
                               "MSEE (Mbit/J)", "Effect of the network transmit power", _msee,
-                              fig, csv_path, mode)
+                              fig, csv_path, mode, logx=True)
     _write_csv(csv_path, ["p_ave_w", "scheme", "msee_mbit_per_joule", "feasible", "iterations",
                           "afpc_w"], rows, mode)
     return fig
+
+
+def lowest_flight_power(params: Params) -> float:
+    """The least flight power P_f(v) (W) over the speeds 0 <= v <= v_max, Eq. (11).
+
+    No trajectory can average less, so no P_lim below it is feasible."""
+    from .power import flight_power, speed_of_least_power
+    return float(flight_power(np.array(speed_of_least_power(params)), params))
 
 
 def _afpcr(r: dict) -> float:
@@ -848,6 +960,16 @@ def figure_10(entries, fig=None, csv_path=None, mode=None):
                               "AFPCR = AFPC / $P_{lim}$", "Average flight power ratio",
                               _afpcr, fig, csv_path, mode,
                               extra=lambda r: (_msee(r),))
+    if entries:
+        ax = fig.axes[0]
+        lims = np.array(sorted({lab["P_lim"] for lab, _ in entries}), dtype=float)
+        floor = lowest_flight_power(params_from_dict(entries[0][1]["params"]))
+        ax.plot(lims, floor / lims, color="k", lw=0.8, ls=":", zorder=0)
+        ax.axhline(1.0, color="k", lw=0.8, zorder=0)
+        ax.annotate("budget used up (AFPCR = 1)", (lims[-1], 1.0), fontsize=7, ha="right",
+                    va="bottom")
+        ax.annotate(f"least any path can fly: {floor:.1f} W / $P_{{lim}}$",
+                    (lims[-1], floor / lims[-1]), fontsize=7, ha="right", va="top")
     _write_csv(csv_path, ["P_lim_w", "scheme", "afpcr", "feasible", "iterations", "afpc_w",
                           "msee_mbit_per_joule"], rows, mode)
     return fig
@@ -929,16 +1051,22 @@ def summary_numbers(results: dict, mode: str) -> dict:
 # ----------------------------------------------------------------- reproduce
 def reproduce(out_dir, mode: str | None = None, n_jobs: int = 1, backend: str = "loky",
               scheduler=None, progress: bool = True, cache_dir=None,
-              figures: Sequence[str] | None = None) -> dict:
+              figures: Sequence[str] | None = None,
+              readings: Sequence[str] = C3_READINGS) -> dict:
     """Run (or read from the cache) everything Section IV needs and write the outputs.
 
     Writes into ``out_dir``: ``figN.png`` and ``figN.csv`` for N = 2..10,
     ``montecarlo.csv`` (and ``montecarlo_drops.csv``) and ``summary.json``.
-    ``figures`` picks a subset (names of :data:`FIGURES` and ``"montecarlo"``);
-    the default setup's runs (those of Fig. 4) are always made, because the
-    summary quotes them.  Returns the summary dict (also holding the list of
-    files written).
+    Under the second reading of C3 (``"sum"`` in ``readings``) the figures of
+    :data:`C3_SUM_FIGURES` are also run and drawn as ``figN_sum.png`` /
+    ``figN_sum.csv``.  ``figures`` picks a subset (names of :data:`FIGURES`
+    and ``"montecarlo"``); the default setup's runs (those of Fig. 4) are
+    always made, because the summary quotes them.  The summary holds the
+    headline numbers under each reading (``c3_readings``) and the verdicts of
+    :data:`thzuur_lib.claims.CLAIMS` (``claims``).  Returns the summary dict
+    (also holding the list of files written).
     """
+    from .claims import evaluate_claims
     t0 = time.perf_counter()
     spec = _mode(mode)
     names = list(FIGURES) + ["montecarlo"] if figures is None else list(dict.fromkeys(figures))
@@ -951,24 +1079,43 @@ def reproduce(out_dir, mode: str | None = None, n_jobs: int = 1, backend: str = 
     if out.exists() and not out.is_dir():
         raise ValueError(f"--out {out} exists and is not a directory")
     out.mkdir(parents=True, exist_ok=True)
-    wanted = {n: figure_runs(n, spec.name) for n in names}
+    for c3 in readings:
+        if c3 not in C3_READINGS:
+            raise ValueError(f"unknown reading of C3 {c3!r}; choose from {', '.join(C3_READINGS)}")
+    readings = ["per-user", *[c for c in dict.fromkeys(readings) if c != "per-user"]]
+    wanted = {("per-user", n): figure_runs(n, spec.name) for n in names}
     if with_mc:
-        wanted["montecarlo"] = figure_runs("montecarlo", spec.name)
-    if "fig4" not in wanted:  # the summary reads the default setup from fig4's runs
-        wanted["fig4"] = figure_runs("fig4", spec.name)
+        wanted[("per-user", "montecarlo")] = figure_runs("montecarlo", spec.name)
+    for c3 in readings:  # the summary reads the default setup from fig4's runs
+        sum_names = names if c3 == "per-user" else [n for n in names if n in C3_SUM_FIGURES]
+        for n in dict.fromkeys([*sum_names, "fig4"]):
+            wanted.setdefault((c3, n), figure_runs(n, spec.name, c3_mode=c3))
     jobs = list(dict.fromkeys(job for runs in wanted.values() for _, job in runs))
     res = run_many(jobs, n_jobs=n_jobs, backend=backend, scheduler=scheduler,
                    progress=progress, cache_dir=cache_dir)
     by_job = dict(zip(jobs, res))
-    results = {n: [(lab, by_job[job]) for lab, job in runs] for n, runs in wanted.items()}
+    by_reading = {c3: {} for c3 in readings}
+    for (c3, n), runs in wanted.items():
+        by_reading[c3][n] = [(lab, by_job[job]) for lab, job in runs]
+    results = by_reading["per-user"]
     hits = sum(bool(r.get("cache_hit")) for r in res)
 
     files = []
-    for n in names:  # pyplot-free Figures: Agg canvas, nothing shown, nothing to close
-        fig = FIGURE_FUNCTIONS[n](results[n], csv_path=out / f"{n}.csv", mode=spec.name)
-        fig.savefig(out / f"{n}.png", dpi=120, bbox_inches="tight",
-                    metadata={"Description": f"{FIGURES[n].title}; mode={spec.name}"})
-        files += [f"{n}.png", f"{n}.csv"]
+    for c3 in readings:  # pyplot-free Figures: Agg canvas, nothing shown, nothing to close
+        suffix = "" if c3 == "per-user" else f"_{c3}"
+        for n in names:
+            if n not in by_reading[c3]:
+                continue
+            stem = f"{n}{suffix}"
+            fig = FIGURE_FUNCTIONS[n](by_reading[c3][n], csv_path=out / f"{stem}.csv",
+                                      mode=spec.name)
+            if suffix:
+                fig.text(0.005, 0.005, f"C3 read as {c3}", ha="left", va="bottom", fontsize=7,
+                         color="gray")
+            fig.savefig(out / f"{stem}.png", dpi=120, bbox_inches="tight",
+                        metadata={"Description": f"{FIGURES[n].title}; mode={spec.name}; "
+                                                 f"c3_mode={c3}"})
+            files += [f"{stem}.png", f"{stem}.csv"]
     mc = None
     if with_mc:
         mc = montecarlo_table(results["montecarlo"], csv_path=out / "montecarlo.csv",
@@ -976,6 +1123,10 @@ def reproduce(out_dir, mode: str | None = None, n_jobs: int = 1, backend: str = 
         files += ["montecarlo.csv", "montecarlo_drops.csv"]
     from . import __version__
     summary = summary_numbers(results, spec.name)
+    summary["c3_readings"] = {c3: summary_numbers(by_reading[c3], spec.name) for c3 in readings}
+    for v in summary["c3_readings"].values():
+        v.pop("paper", None)
+    summary["claims"] = [c for c3 in readings for c in evaluate_claims(by_reading[c3], c3)]
     summary["montecarlo"] = mc
     summary["mode_spec"] = {k: (list(v) if isinstance(v, tuple) else v)
                             for k, v in dataclasses.asdict(spec).items()}
@@ -1043,5 +1194,10 @@ def cmd_reproduce(args) -> int:
         print(f"  {sch:>10}: MSEE {v['msee_mbit_per_joule']:.3f} Mbit/J"
               + ("" if sch == "initial" or g is None else f" ({g:+.1f} % over initial)")
               + f", {v['iterations']} iteration(s)" + ("" if v["feasible"] else ", INFEASIBLE"))
+    for c3 in C3_READINGS:
+        mine = [c["verdict"] for c in s.get("claims", []) if c["c3_mode"] == c3]
+        if mine:
+            print(f"  claims, C3 {c3}: {mine.count('holds')} hold, {mine.count('partly')} partly, "
+                  f"{mine.count('does not hold')} do not (of {len(mine)})")
     print(f"wrote {len(s['files'])} files to {args.out}")
     return 0

@@ -10,8 +10,10 @@ Two widgets and one helper:
   trajectory (:func:`~thzuur_lib.initial.initial_design`), the channel gains
   along the path, and the per-user ASR with the MSEE of that design.
 * :class:`OptimisationPanel`: a scheme picker (:data:`~thzuur_lib.schemes.SCHEMES`),
-  a Run button and a progress bar; it plots the returned trajectory, the power
-  profiles and the MSEE history.  Results are cached by
+  a Run button and a progress bar that moves with the iterations of the
+  block-coordinate drivers; it plots the returned trajectory, the power
+  profiles and the MSEE history.  It starts on the paper's setup
+  (``Params()``: N = 100, K = 5).  Results are cached by
   ``(scheme, parameters, drop)``, so going back to a setting already run is
   instant.
 * :func:`static_figure`: the figure a widget cell leaves for the reader of the
@@ -389,16 +391,25 @@ class OptimisationPanel(_ControlsMixin):
     Parameters
     ----------
     params : Params, optional
-        Starting point (default ``Params()``).  Use a small instance (for
-        instance ``Params().replace(K=2, T=5.0, dt=0.2)``) for quick runs.
+        Starting point (default ``Params()``, the paper's setup: N = 100
+        slots, K = 5 users).  A small instance (for instance
+        ``Params().replace(K=2, T=5.0, dt=0.2)``) runs in a fraction of the time.
     scheme : str
         Initial choice, one of :data:`~thzuur_lib.schemes.SCHEMES`.
     drop : 'paper' or int
     build_widget : bool
         Build the ipywidgets controls (``False`` for scripts and tests).
-    iteration_bar : bool
-        Pass ``progress=True`` to the scheme, so that its own tqdm bar shows
-        the iterations (inside the widget's output area).
+
+    Notes
+    -----
+    The progress bar counts the driver's iterations (block steps of
+    MSEE-Seq, rounds of MSEE-MI) against its cap (``max_passes`` times the
+    number of blocks, or ``max_iter``); a run usually converges well before
+    the cap, and the bar then jumps to full.  The drivers of
+    :mod:`thzuur_lib.bcd` report their iterations to a tqdm bar when run with
+    ``progress=True``; during :meth:`run` the panel stands in for tqdm there
+    (:class:`_IterationFeed`), so the bar moves and no tqdm widget is left in
+    the output.
 
     Attributes
     ----------
@@ -409,12 +420,14 @@ class OptimisationPanel(_ControlsMixin):
     message : str
     n_runs : int
         Number of scheme runs actually computed (cache misses).
+    progress_trace : list of (int, int, str)
+        ``(value, max, text)`` of the bar at each step of the last :meth:`run`.
     """
 
     _extra_keys = ("scheme",)
 
     def __init__(self, params: Params | None = None, scheme: str = "initial", drop="paper",
-                 build_widget: bool = True, iteration_bar: bool = False):
+                 build_widget: bool = True):
         self._init_values(params, drop)
         if scheme not in _schemes.SCHEMES:
             raise ValueError(f"unknown scheme {scheme!r}; choose one of {', '.join(_schemes.SCHEMES)}")
@@ -422,9 +435,10 @@ class OptimisationPanel(_ControlsMixin):
         self.cache: dict = {}
         self.last_result = None
         self.n_runs = 0
-        self.iteration_bar = iteration_bar
+        self.progress_trace: list = []
+        self.status = ""
         self.widget = None
-        self._msg = self._image = self._bar = self._out = None
+        self._msg = self._image = self._bar = self._bar_text = self._out = None
         if build_widget:
             self._build()
         self._changed()
@@ -439,14 +453,15 @@ class OptimisationPanel(_ControlsMixin):
         self._scheme.observe(self._on_scheme, names="value")
         self._button = w.Button(description="Run", button_style="primary", icon="play")
         self._button.on_click(lambda _b: self.run())
-        self._bar = w.IntProgress(value=0, min=0, max=3, description="idle",
+        self._bar = w.IntProgress(value=0, min=0, max=1, description="idle",
                                   style={"description_width": "80px"})
+        self._bar_text = w.Label()
         self._msg = w.HTML()
         self._out = w.Output()
         self._image = w.Image(format="png", layout=w.Layout(max_width="100%"))
         self.widget = w.VBox([
             w.HBox([w.VBox([self._scheme] + controls[:2]), w.VBox(controls[2:])]),
-            w.HBox([self._button, self._bar]), self._msg, self._out, self._image])
+            w.HBox([self._button, self._bar, self._bar_text]), self._msg, self._out, self._image])
 
     def _on_scheme(self, change) -> None:
         if self._suspend:
@@ -476,10 +491,16 @@ class OptimisationPanel(_ControlsMixin):
         self._changed()
         return self
 
-    def _progress(self, value: int, text: str) -> None:
+    def _progress(self, value: int, text: str, maximum: int = 1, detail: str | None = None,
+                  trace: bool = False) -> None:
+        if trace:
+            self.progress_trace.append((value, maximum, text))
         if self._bar is not None:
-            self._bar.value = value
+            self._bar.max = max(maximum, 1)
+            self._bar.value = min(value, self._bar.max)
             self._bar.description = text
+            if detail is not None:
+                self._bar_text.value = detail
 
     def _changed(self) -> None:
         """After a change: show the cached run of this setting, if any."""
@@ -492,7 +513,7 @@ class OptimisationPanel(_ControlsMixin):
             self._display(self.cache[key], cached=True)
         else:
             self._show_message("")
-            self._progress(0, "press Run")
+            self._progress(0, "press Run", detail="")
 
     def run(self):
         """Run the chosen scheme on the current setting (or take it from the cache).
@@ -511,26 +532,30 @@ class OptimisationPanel(_ControlsMixin):
             res = self.cache[key]
             self._display(res, cached=True)
             return res
-        self._progress(1, "running")
+        self.progress_trace = []
+        self._progress(0, "running", detail=f"{self.scheme} on N = {p.N}, K = {p.K}", trace=True)
         self._show_message("")
         try:
-            if self._out is not None:
-                with self._out:
-                    self._out.clear_output()
-                    res = _schemes.run_scheme(self.scheme, p, ue, progress=self.iteration_bar)
-            else:
-                res = _schemes.run_scheme(self.scheme, p, ue, progress=self.iteration_bar)
+            with _IterationFeed.installed(self) as feeding:  # feeding: tqdm replaced
+                if self._out is not None:
+                    with self._out:
+                        self._out.clear_output()
+                        res = _schemes.run_scheme(self.scheme, p, ue, progress=feeding)
+                else:
+                    res = _schemes.run_scheme(self.scheme, p, ue, progress=feeding)
         except ValueError as exc:  # invalid setting, NoCyclicPathError
-            self._progress(0, "failed")
+            self._progress(0, "failed", detail="")
             self._show_message(str(exc))
             return None
         except Exception as exc:  # a solver failure must not leave a traceback
-            self._progress(0, "failed")
+            self._progress(0, "failed", detail="")
             self._show_message(f"{self.scheme} failed: {type(exc).__name__}: {exc}")
             return None
         self.n_runs += 1
         self.cache[key] = res
-        self._progress(2, "plotting")
+        n_it = len(res.msee_history) - 1
+        self._progress(n_it, "plotting", maximum=max(n_it, 1), detail=f"{n_it} iterations",
+                       trace=True)
         self._display(res, cached=False)
         return res
 
@@ -538,7 +563,9 @@ class OptimisationPanel(_ControlsMixin):
         self.last_result = res
         fig = self.draw(res)
         self._show_figure(fig)
-        self._progress(3, "cached" if cached else "done")
+        n_it = len(res.msee_history) - 1
+        self._progress(1, "cached" if cached else "done",
+                       detail=f"{n_it} iterations, {res.wall_s:.1f} s", trace=not cached)
         feas = "feasible" if res.report.feasible else "INFEASIBLE: " + ", ".join(res.report.failed())
         self._show_message("" if res.report.feasible else feas)
         self.status = (f"{res.scheme}: MSEE {res.metrics.msee:.3f} Mbit/J, {feas}, "
@@ -570,3 +597,63 @@ class OptimisationPanel(_ControlsMixin):
         a2.grid(alpha=0.3)
         a2.set_title(f"MSEE = {res.metrics.msee:.3f} Mbit/J in {res.wall_s:.1f} s", fontsize=10)
         return fig
+
+
+class _IterationFeed:
+    """A stand-in for tqdm in :mod:`thzuur_lib.bcd` while a panel runs.
+
+    The drivers open ``tqdm(total=..., desc=..., disable=...)`` and call
+    ``update(1)`` then ``set_postfix({"msee": ..., "block": ...})`` after each
+    iteration; this class takes those calls and moves the panel's bar.
+    :meth:`installed` puts it in place of ``bcd.tqdm`` for the duration of
+    one run and restores tqdm afterwards, also on an error; it yields
+    ``False`` (and the panel runs the scheme without ``progress``) if the
+    drivers no longer have a ``tqdm`` to replace.
+    """
+
+    def __init__(self, panel: "OptimisationPanel", total=None, desc: str = "", disable: bool = False,
+                 **_ignored):
+        self.panel, self.total, self.desc, self.disable, self.n = panel, int(total or 0), desc, disable, 0
+
+    @classmethod
+    def installed(cls, panel: "OptimisationPanel"):
+        import contextlib
+
+        from . import bcd
+
+        @contextlib.contextmanager
+        def patch():
+            original = getattr(bcd, "tqdm", None)
+            if original is None:  # the drivers no longer use tqdm: the bar only shows start and end
+                yield False
+                return
+            bcd.tqdm = lambda *args, **kwargs: cls(panel, *args, **kwargs)
+            try:
+                yield True
+            finally:
+                bcd.tqdm = original
+        return patch()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        return False
+
+    def update(self, n: int = 1) -> None:
+        self.n += n
+        if not self.disable:
+            self.panel._progress(self.n, f"{self.n}/{self.total}", maximum=self.total,
+                                 detail=f"iteration {self.n} (at most {self.total})", trace=True)
+
+    def set_postfix(self, ordered_dict=None, refresh: bool = True, **kwargs) -> None:
+        info = dict(ordered_dict or {}, **kwargs)
+        if self.disable or "msee" not in info:
+            return
+        detail = f"iteration {self.n} (at most {self.total}), MSEE {info['msee']} Mbit/J"
+        if info.get("block"):
+            detail += f" after {info['block']}"
+        self.panel._progress(self.n, f"{self.n}/{self.total}", maximum=self.total, detail=detail)
+
+    def close(self) -> None:
+        pass

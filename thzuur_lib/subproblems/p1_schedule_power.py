@@ -41,9 +41,16 @@ Every iterate is rounded, repaired and evaluated exactly
 the best exact-feasible binary design is returned, so the proposal is never
 worse than the start.
 
-The model is built once with ``cp.Parameter`` for the expansion point (the
-affine coefficients of ``f1_ub`` and of the linearised penalty) and for
-``mu``; it is DPP, so cvxpy compiles it once per block call.
+Every number that changes between solves is a ``cp.Parameter``: the
+constants of Term I (in the slack form
+:func:`~thzuur_lib.bounds.z1_cvx_epigraph`), the tangent plane of Term II,
+the linearised penalty and ``mu``.  The model is DPP, and
+:func:`p1_model_for` keeps one per process and shape, so cvxpy compiles it
+once per process, not once per visit.
+
+Inexact steps (see :func:`solve_p1`): a visit stops once its rounded
+iterates stop improving (``patience``), and the next visit resumes the
+penalty continuation near the price where this one ended (``resume``).
 """
 from __future__ import annotations
 
