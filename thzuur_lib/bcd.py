@@ -12,6 +12,14 @@ history never falls.
   the same point (in parallel processes with joblib when ``n_jobs > 1``) and
   the one with the largest exact gain is kept; one iteration is one such
   round.  The loop stops when the best fractional gain is below ``eps1``.
+
+Inexact early, tight at the end.  The blocks stop early by default (the
+stall rules of (P1) and (P4)), which is cheap while the loop is far from
+converged, but the loop's stopping test must not be fooled by a block that
+stopped early.  Both drivers therefore switch to :data:`TIGHT_OPTIONS` once a
+pass (or round) gains less than ``tight_below * eps1``, and they stop only
+after a tight pass (or round) gains less than ``eps1``.  ``tight_below=None``
+keeps the inexact blocks to the end.
 """
 from __future__ import annotations
 
@@ -26,7 +34,16 @@ from .design import Design
 from .metrics import evaluate
 from .params import Params
 
-__all__ = ["run_sequential", "run_max_improvement", "iteration_record"]
+__all__ = ["run_sequential", "run_max_improvement", "iteration_record", "TIGHT_OPTIONS"]
+
+#: Block options of the *tight* phase (see the module docstring): (P1) waits four
+#: non-improving solves instead of three, (P4) stalls at a 0.02 % rise instead of 0.2 %.
+TIGHT_OPTIONS = {"p1": {"patience": 4}, "p4": {"stall_tol": 2e-4}}
+
+
+def _options(b: str, opts: dict, tight: bool, tight_options: dict) -> dict:
+    """A block's options: the tight phase's, overridden by the caller's own."""
+    return {**(tight_options.get(b, {}) if tight else {}), **opts.get(b, {})}
 
 
 def _blocks():
@@ -47,7 +64,8 @@ def _bar(progress: bool, total: int, desc: str):
 
 def run_sequential(design: Design, params: Params, ue: np.ndarray, blocks: Sequence[str],
                    objective: str = "msee", eps1: float | None = None, max_passes: int = 30,
-                   progress: bool = False, desc: str = "seq", block_options: dict | None = None):
+                   progress: bool = False, desc: str = "seq", block_options: dict | None = None,
+                   tight_below: float | None = 10.0, tight_options: dict | None = None):
     """Algorithm 2 over ``blocks`` from ``design``.
 
     Returns
@@ -63,6 +81,8 @@ def run_sequential(design: Design, params: Params, ue: np.ndarray, blocks: Seque
     eps1 = params.eps1 if eps1 is None else eps1
     fns = _blocks()
     opts = block_options or {}
+    tight_opts = TIGHT_OPTIONS if tight_options is None else tight_options
+    tight = False
     t0 = time.perf_counter()
     cur = objective_value(design, params, ue, objective)
     history = [evaluate(design, params, ue).msee]
@@ -73,15 +93,24 @@ def run_sequential(design: Design, params: Params, ue: np.ndarray, blocks: Seque
             start = cur
             for b in blocks:
                 design, rec = apply_block(b, fns[b], design, params, ue, objective=objective,
-                                          current_value=cur, **opts.get(b, {}))
+                                          current_value=cur,
+                                          **_options(b, opts, tight, tight_opts))
+                rec["tight"] = tight
                 cur = rec["after"]
                 it += 1
                 records.append(iteration_record(it, b, design, params, ue, t0, [rec]))
                 history.append(records[-1]["msee"])
                 bar.update(1)
                 bar.set_postfix({"msee": f"{history[-1]:.3f}", "block": b})
-            if start <= 0 or (cur - start) / abs(start) < eps1:
+            if start <= 0:
                 break
+            gain = (cur - start) / abs(start)
+            if gain < eps1:
+                if tight or tight_below is None:
+                    break
+                tight = True          # confirm the stop with tight blocks
+            elif tight_below is not None and gain < tight_below * eps1:
+                tight = True
     return design, history, records
 
 
@@ -93,7 +122,8 @@ def _solve_one(b, design, params, ue, objective, cur, options):
 def run_max_improvement(design: Design, params: Params, ue: np.ndarray, blocks: Sequence[str],
                         objective: str = "msee", eps1: float | None = None, max_iter: int = 40,
                         n_jobs: int = 1, progress: bool = False, desc: str = "mi",
-                        block_options: dict | None = None):
+                        block_options: dict | None = None, tight_below: float | None = 10.0,
+                        tight_options: dict | None = None):
     """Algorithm 3 over ``blocks`` from ``design``; ``n_jobs`` processes per round.
 
     Returns ``(design, history, records)`` as :func:`run_sequential`; each
@@ -101,6 +131,8 @@ def run_max_improvement(design: Design, params: Params, ue: np.ndarray, blocks: 
     """
     eps1 = params.eps1 if eps1 is None else eps1
     opts = block_options or {}
+    tight_opts = TIGHT_OPTIONS if tight_options is None else tight_options
+    tight = False
     t0 = time.perf_counter()
     cur = objective_value(design, params, ue, objective)
     history = [evaluate(design, params, ue).msee]
@@ -114,10 +146,11 @@ def run_max_improvement(design: Design, params: Params, ue: np.ndarray, blocks: 
             if parallel is not None:
                 from joblib import delayed
                 outs = parallel(delayed(_solve_one)(b, design, params, ue, objective, cur,
-                                                    opts.get(b, {})) for b in blocks)
+                                                    _options(b, opts, tight, tight_opts))
+                                for b in blocks)
             else:
-                outs = [_solve_one(b, design, params, ue, objective, cur, opts.get(b, {}))
-                        for b in blocks]
+                outs = [_solve_one(b, design, params, ue, objective, cur,
+                                   _options(b, opts, tight, tight_opts)) for b in blocks]
             steps = [rec for _, rec in outs]
             best = int(np.argmax([rec["after"] for rec in steps]))
             new_design, best_rec = outs[best]
@@ -131,7 +164,15 @@ def run_max_improvement(design: Design, params: Params, ue: np.ndarray, blocks: 
             history.append(records[-1]["msee"])
             bar.update(1)
             bar.set_postfix({"msee": f"{history[-1]:.3f}", "block": chosen})
+            for rec in steps:
+                rec["tight"] = tight
             old = cur - gain
-            if chosen == "none" or old <= 0 or gain / abs(old) < eps1:
+            if old <= 0:
                 break
+            if chosen == "none" or gain / abs(old) < eps1:
+                if tight or tight_below is None:
+                    break
+                tight = True          # confirm the stop with tight blocks
+            elif tight_below is not None and gain / abs(old) < tight_below * eps1:
+                tight = True
     return design, history, records

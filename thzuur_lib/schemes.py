@@ -119,10 +119,11 @@ def run_scheme(name: str, params: Params, ue: np.ndarray, progress: bool = False
 
 
 # ----------------------------------------------------------------- optimisers
-def _bcd_scheme(name: str, blocks, mode: str, objective: str = "msee"):
+def _bcd_scheme(name: str, blocks, mode: str, objective: str = "msee", defaults=None):
     def run(params: Params, ue: np.ndarray, progress: bool = False, n_jobs: int = 1,
             start: Design | None = None, **options) -> RunResult:
         from .bcd import run_max_improvement, run_sequential
+        options = {**(defaults or {}), **options}
         t0 = time.perf_counter()
         d0 = initial_design(params) if start is None else start
         if mode == "seq":
@@ -138,7 +139,13 @@ def _bcd_scheme(name: str, blocks, mode: str, objective: str = "msee"):
     return register_scheme(name)(run)
 
 
-run_msee_fpow = _bcd_scheme("msee-fpow", ["p4"], "seq")
+# MSEE-FPow has one block, so nothing else moves between its visits: (P4) runs
+# Dinkelbach to |F| <= eps2 at every visit (no inexact step, no tight phase).  With the
+# inexact (P4) the loop's stopping test stopped too early on some drops (seed 8: 96.5 %
+# of the exact-P4 MSEE).
+run_msee_fpow = _bcd_scheme("msee-fpow", ["p4"], "seq",
+                            defaults={"block_options": {"p4": {"stall_tol": None}},
+                                      "tight_below": None})
 run_msee_ftrj = _bcd_scheme("msee-ftrj", ["p1", "p2", "p3"], "mi")
 run_msee_seq = _bcd_scheme("msee-seq", ["p1", "p2", "p3", "p4"], "seq")
 run_msee_mi = _bcd_scheme("msee-mi", ["p1", "p2", "p3", "p4"], "mi")

@@ -83,10 +83,12 @@ ZT_FLOOR = 1e-6
 #: answer is rounded and evaluated exactly, so the default 1e-8 buys nothing; measured
 #: on the paper drop after three MSEE-Seq passes: 53 interior-point iterations and
 #: status optimal, against 76 and optimal_inaccurate at 1e-8), then the library's
-#: robust Clarabel and SCS.
+#: robust Clarabel.  No SCS: on random drops it was reached at the first solve of
+#: some visits and took about 3 s each (seed 9, MSEE-Seq: 4 of 14 visits); a failed
+#: solve now raises the penalty once instead (see solve_p1).
 P1_ATTEMPTS = (("clarabel-gap1e-6", cp.CLARABEL, {**_solver.CLARABEL_BASE,
                                                    "tol_gap_abs": 1e-6, "tol_gap_rel": 1e-6}),
-               *_solver.ATTEMPTS[1:])
+               _solver.ATTEMPTS[1])
 
 
 def _solve(prob: cp.Problem):
@@ -560,6 +562,7 @@ def solve_p1(design: Design, params: Params, ue: np.ndarray, objective: str = "m
     stop = "max_outer"
     binary_reached = False
     stalled = 0
+    failures = 0
     for outer in range(max_outer):
         prev_obj = None
         for inner in range(max_inner):
@@ -579,8 +582,15 @@ def solve_p1(design: Design, params: Params, ue: np.ndarray, objective: str = "m
             trace["solver_s"].append(sinfo.solver_s)
             trace["wall_s"].append(sinfo.wall_s)
             if not sinfo.ok or model.zt.value is None:
-                stop = "solver_failure"
-                break
+                # one failed solve raises the price once (a larger penalty pulls the
+                # relaxation towards the binary start, which is better conditioned);
+                # a second failure ends the visit
+                failures += 1
+                if failures >= 2:
+                    stop = "solver_failure"
+                    break
+                mu = mu * mu_factor if mu > 0 else MU_RESTART
+                continue
             zt = np.clip(model.zt.value, 0.0, 1.0)
             pt = np.clip(model.pt.value, 0.0, None)
             t_val = float(model.t.value)
