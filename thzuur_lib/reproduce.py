@@ -483,7 +483,8 @@ def run_cached(scheme, params: Params | None = None, drop="paper", cache_dir=Non
         data["cache_hit"] = True
         return data
     ue = job.ue()
-    res = _schemes.run_scheme(job.scheme, job.params, ue, progress=progress)
+    # one process per run: the runs themselves are spread over the workers
+    res = _schemes.run_scheme(job.scheme, job.params, ue, progress=progress, n_jobs=1)
     data = _jsonable(res.to_json())
     data.update({"drop": job.drop, "cache_key": key, "version": __version__,
                  "source_hash": source_hash()})

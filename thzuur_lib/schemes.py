@@ -6,6 +6,7 @@ optimisation schemes that later modules register) to these functions.
 """
 from __future__ import annotations
 
+import os
 import time
 from dataclasses import dataclass, field
 from typing import Callable
@@ -119,11 +120,32 @@ def run_scheme(name: str, params: Params, ue: np.ndarray, progress: bool = False
 
 
 # ----------------------------------------------------------------- optimisers
+def default_mi_jobs() -> int:
+    """Processes for the blocks of one maximum-improvement round (Algorithm 3).
+
+    The paper solves the blocks of a round "in parallel"; so does the library,
+    with two processes, when it runs in a main process on a machine with at
+    least two cores.  Inside a worker process (``reproduce``'s loky pool, which
+    already runs several schemes at once) it stays at one.  ``$THZUUR_MI_JOBS``
+    overrides both.  The answer does not depend on it: every block is
+    deterministic, so one and two processes give the same design.
+    """
+    import multiprocessing
+    env = os.environ.get("THZUUR_MI_JOBS", "").strip()
+    if env:
+        return max(1, int(env))
+    if multiprocessing.current_process().name != "MainProcess":
+        return 1
+    return 2 if (os.cpu_count() or 1) >= 2 else 1
+
+
 def _bcd_scheme(name: str, blocks, mode: str, objective: str = "msee", defaults=None):
-    def run(params: Params, ue: np.ndarray, progress: bool = False, n_jobs: int = 1,
+    def run(params: Params, ue: np.ndarray, progress: bool = False, n_jobs: int | None = None,
             start: Design | None = None, **options) -> RunResult:
         from .bcd import run_max_improvement, run_sequential
         options = {**(defaults or {}), **options}
+        if n_jobs is None:
+            n_jobs = default_mi_jobs() if mode == "mi" else 1
         t0 = time.perf_counter()
         d0 = initial_design(params) if start is None else start
         if mode == "seq":
