@@ -54,7 +54,8 @@ def test_forced_solver_failure_everywhere(scheme, monkeypatch):
     monkeypatch.setattr(solver, "solve_problem", failed)
     params = tl.Params(K=2, **SMALL)
     ue = tl.paper_drop(params)
-    res = tl.run_scheme(scheme, params, ue)
+    # n_jobs=1: the patch lives in this process only, not in MSEE-MI's worker processes
+    res = tl.run_scheme(scheme, params, ue, n_jobs=1)
     _check(res)
     assert res.metrics.msee == pytest.approx(tl.msee(tl.initial_design(params), params, ue))
     steps = [s for r in res.records for s in r["steps"]]

@@ -483,8 +483,9 @@ def run_cached(scheme, params: Params | None = None, drop="paper", cache_dir=Non
         data["cache_hit"] = True
         return data
     ue = job.ue()
-    # one process per run: the runs themselves are spread over the workers
-    res = _schemes.run_scheme(job.scheme, job.params, ue, progress=progress, n_jobs=1)
+    # MSEE-MI picks its own number of processes (one inside a loky worker,
+    # see schemes.default_mi_jobs), so parallel runs do not nest pools
+    res = _schemes.run_scheme(job.scheme, job.params, ue, progress=progress)
     data = _jsonable(res.to_json())
     data.update({"drop": job.drop, "cache_key": key, "version": __version__,
                  "source_hash": source_hash()})
