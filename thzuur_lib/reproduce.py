@@ -523,6 +523,17 @@ def _dask_client(scheduler):
         raise ValueError(f"cannot reach the dask scheduler at {scheduler!r}: {exc}") from None
 
 
+#: Rough relative cost of one run per slot and user, by scheme (from the full-mode
+#: runs of 2026-12-14: MSEE-MI and MSEE-Seq cost most, the initial design nothing).
+_SCHEME_WEIGHT = {"initial": 0.0, "msee-ftrj": 0.2, "msee-fpow": 0.5, "masr-seq": 0.7,
+                  "msee-seq": 1.0, "msee-mi": 1.3}
+
+
+def _expected_cost(job: Job) -> float:
+    """A job's expected run time, up to a constant: N K times the scheme's weight."""
+    return job.params.N * job.params.K * _SCHEME_WEIGHT.get(job.scheme, 1.0)
+
+
 def run_many(jobs: Sequence[Job], n_jobs: int = 1, backend: str = "loky", scheduler=None,
              progress: bool = True, cache_dir=None) -> list:
     """Run many jobs (cache first), in parallel; results in the order of ``jobs``.
@@ -571,6 +582,9 @@ def run_many(jobs: Sequence[Job], n_jobs: int = 1, backend: str = "loky", schedu
             done[job] = data
         else:
             todo.append(job)
+    # longest first, so that a long run does not start last and leave the other
+    # workers idle (results are keyed by job, so the order of ``todo`` is free)
+    todo.sort(key=_expected_cost, reverse=True)
     bar = tqdm(total=len(todo), desc="runs", unit="run", disable=not progress or not todo)
     try:
         if todo and backend == "loky" and n_jobs == 1:
