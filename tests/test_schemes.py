@@ -79,3 +79,16 @@ def test_one_block_failing_leaves_the_others_working(block, monkeypatch):
     others = [s for r in res.records for s in r["steps"] if s["block"] != block]
     assert any(s["accepted"] for s in others)
     assert res.metrics.msee > tl.msee(tl.initial_design(params), params, ue)
+
+
+def test_fixed_trajectory_with_an_infeasible_start_ends_with_a_clear_error():
+    """MSEE-FTrj cannot change C9; found by `stress --draws 200 --seed 1` (draws 45, 172)."""
+    base = tl.Params(K=2, **SMALL)
+    afpc0 = tl.evaluate(tl.initial_design(base), base, tl.paper_drop(base)).afpc
+    params = base.replace(P_lim=afpc0 - 1.0)          # the initial loop now fails C9
+    ue = tl.paper_drop(params)
+    assert tl.check_constraints(tl.initial_design(params), params).failed() == ["C9"]
+    with pytest.raises(tl.schemes.InfeasibleStartError, match="C9"):
+        tl.run_scheme("msee-ftrj", params, ue)
+    res = tl.run_scheme("msee-fpow", params, ue)       # (P4) can move the trajectory
+    assert res.report.feasible

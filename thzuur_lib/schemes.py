@@ -19,7 +19,8 @@ from .initial import initial_design
 from .metrics import Metrics, evaluate
 from .params import Params
 
-__all__ = ["RunResult", "SCHEMES", "register_scheme", "run_scheme", "scheme_names"]
+__all__ = ["RunResult", "SCHEMES", "register_scheme", "run_scheme", "scheme_names",
+           "InfeasibleStartError", "BLOCK_CONSTRAINTS"]
 
 
 @dataclass
@@ -120,6 +121,32 @@ def run_scheme(name: str, params: Params, ue: np.ndarray, progress: bool = False
 
 
 # ----------------------------------------------------------------- optimisers
+class InfeasibleStartError(ValueError):
+    """The start design fails a constraint that none of the scheme's blocks can change.
+
+    For example MSEE-FTrj keeps the initial trajectory, so a P_lim below the
+    initial loop's average flight power (C9) cannot be met by any of its
+    designs; the run ends with this error instead of returning an infeasible
+    design.
+    """
+
+
+#: The constraints each block can change (through the variables it optimises).
+BLOCK_CONSTRAINTS = {"p1": ("C1", "C2", "C3", "C4"), "p2": ("C5", "C6"), "p3": ("C7", "C8"),
+                     "p4": ("C9", "C10", "C11", "C12", "C13", "C14")}
+
+
+def _check_start(name: str, design: Design, params: Params, blocks, objective: str) -> None:
+    rep = check_constraints(design, params)
+    failed = [c for c in rep.failed() if not (objective == "masr" and c == "C9")]
+    stuck = [c for c in failed if not any(c in BLOCK_CONSTRAINTS[b] for b in blocks)]
+    if stuck:
+        what = ", ".join(f"{c} by {rep[c].violation:.3g} {rep[c].unit}".strip() for c in stuck)
+        raise InfeasibleStartError(
+            f"{name} cannot reach a feasible design: the start design fails {what}, and "
+            f"none of its blocks ({', '.join(blocks)}) changes what that constraint limits")
+
+
 def default_mi_jobs() -> int:
     """Processes for the blocks of one maximum-improvement round (Algorithm 3).
 
@@ -148,6 +175,7 @@ def _bcd_scheme(name: str, blocks, mode: str, objective: str = "msee", defaults=
             n_jobs = default_mi_jobs() if mode == "mi" else 1
         t0 = time.perf_counter()
         d0 = initial_design(params) if start is None else start
+        _check_start(name, d0, params, blocks, objective)
         if mode == "seq":
             d, hist, recs = run_sequential(d0, params, ue, blocks, objective=objective,
                                            progress=progress, desc=name, **options)

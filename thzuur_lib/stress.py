@@ -178,6 +178,7 @@ def run_one(setting: dict, scheme: str) -> dict:
     """Run ``scheme`` on ``setting``; a record of what happened (never raises)."""
     from .constraints import check_constraints
     from .initial import NoCyclicPathError, initial_design
+    from .schemes import InfeasibleStartError
     from .metrics import evaluate
     from .schemes import run_scheme
 
@@ -204,7 +205,13 @@ def run_one(setting: dict, scheme: str) -> dict:
             m0 = evaluate(d0, params, ue)
             rec.update(start_feasible=start_rep.feasible, start_failed=start_rep.failed())
             opts = {} if scheme == "initial" else {"start": d0}
-            res = run_scheme(scheme, params, ue, **opts)
+            try:
+                res = run_scheme(scheme, params, ue, **opts)
+            except InfeasibleStartError as exc:
+                # the scheme cannot change what the infeasible start violates
+                # (MSEE-FTrj and C9): counted with the settings that have no usable start
+                rec.update(status="no-initial-path", reason=str(exc))
+                return _finish(rec, caught, t0)
         except Exception as exc:  # what the stress test is looking for
             rec.update(status="crash", reason=f"{type(exc).__name__}: {str(exc)[:300]}",
                        traceback=traceback.format_exc(limit=6)[-1500:])
@@ -385,7 +392,7 @@ def format_summary(result: dict, problems: int = 20) -> str:
     shown = [r for r in bad if r["status"] != "no-initial-path"][:problems]
     no_path = [r for r in bad if r["status"] == "no-initial-path"]
     if no_path:
-        lines.append(f"{len(no_path)} run(s) ended without an initial path (NoCyclicPathError, "
+        lines.append(f"{len(no_path)} run(s) ended without a usable initial design (NoCyclicPathError or InfeasibleStartError, "
                      f"recorded), e.g. draw {no_path[0]['draw']}: {no_path[0]['reason'][:160]}")
     by_index = {st["index"]: st for st in result["settings"]}
     for r in shown:
