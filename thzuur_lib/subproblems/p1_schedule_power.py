@@ -446,11 +446,6 @@ def _binary_candidates(design: Design, zt: np.ndarray, pt: np.ndarray, params: P
     return out
 
 
-def _binary_from_relaxed(design: Design, zt: np.ndarray, pt: np.ndarray, params: Params):
-    """Round (to nearest) and repair a relaxed iterate; returns (design, repair info)."""
-    return _binary_candidates(design, zt, pt, params)[0]
-
-
 def _feasible(design: Design, params: Params, objective: str) -> bool:
     return not failed_constraints(design, params, objective)[1]
 
@@ -599,11 +594,12 @@ def solve_p1(design: Design, params: Params, ue: np.ndarray, objective: str = "m
             max_frac = float(np.max(np.minimum(zt, 1.0 - zt)))
             relaxed = design.with_(zeta=zt, pk=recover_power(zt, pt))
             relaxed_val = _value(evaluate(relaxed, params, ue), objective)
-            val, cand, rep = -np.inf, None, None
-            for c, r in _binary_candidates(design, zt, pt, params):
-                v = _value(evaluate(c, params, ue), objective)
-                if cand is None or (np.isfinite(v) and v > val and _feasible(c, params, objective)):
-                    val, cand, rep = v, c, r
+            # the best feasible rounding (each candidate evaluated and checked once);
+            # the nearest rounding stands in the trace when none is feasible
+            scored = [(_value(evaluate(c, params, ue), objective), c, r)
+                      for c, r in _binary_candidates(design, zt, pt, params)]
+            ok = [x for x in scored if np.isfinite(x[0]) and _feasible(x[1], params, objective)]
+            val, cand, rep = max(ok, key=lambda x: x[0]) if ok else scored[0]
             trace["mu"].append(mu)
             trace["eta"].append(eta)
             trace["t"].append(t_val)
@@ -613,7 +609,7 @@ def solve_p1(design: Design, params: Params, ue: np.ndarray, objective: str = "m
             trace["outer"].append(outer)
             last = {"zt": zt, "pt": pt, "t": t_val, "relaxed": relaxed_val, "repair": rep}
             gained = False
-            if np.isfinite(val) and val > best["value"] and _feasible(cand, params, objective):
+            if ok and val > best["value"]:
                 gained = val > best["value"] * (1.0 + stall_tol)
                 best.update(design=cand, value=val, iter=it, model_t=t_val, repair=rep)
             zt0, pt0 = zt, pt
