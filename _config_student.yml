@@ -1,5 +1,5 @@
 # Student edition: _config.yml without the exercises' solutions.  GENERATED from
-# _config.yml by `python -m thzuur_lib.exercises --student-config`; do not edit.
+# _config.yml by `python tools/student_config.py`; do not edit.
 # Build:  jupyter-book build . --config _config_student.yml --path-output _build_student
 title: "THz meets untrusted UAV relaying: a teaching book (student edition)"  # student
 author: The thzuur_lib developers

@@ -3,7 +3,9 @@
 Each code version runs in its own fresh Python process (one after the other,
 never side by side, so the two cores are not shared between them).  The child
 process imports ``thzuur_lib`` from its own source tree, counts every convex
-solve (calls of ``cvxpy.Problem.solve``) and returns the designs; the parent
+solve (calls of ``cvxpy.Problem.solve``; for a scheme whose blocks run in worker
+processes, which that counter cannot see, the solves its records report) and
+returns the designs; the parent
 re-evaluates every design with the *current* library's exact formulas and
 constraint checker, so both versions are judged by the same rules.
 
@@ -59,7 +61,13 @@ for drop in spec["drops"]:
         t0 = time.perf_counter()
         res = tl.run_scheme(name, params, ue)
         wall = time.perf_counter() - t0
-        out.append({"drop": drop, "scheme": name, "wall_s": wall, "solves": count["n"],
+        solves = count["n"]
+        if solves == 0 and res.records:
+            # the blocks ran in worker processes (MSEE-MI's two processes), which the
+            # counter above does not see: count the solves the records report instead
+            solves = sum(int(st.get("info", {}).get("iterations") or 0)
+                         for r in res.records for st in r.get("steps", []))
+        out.append({"drop": drop, "scheme": name, "wall_s": wall, "solves": solves,
                     "iterations": len(res.msee_history) - 1,
                     "design": res.design.to_dict(), "ue": [list(map(float, u)) for u in ue]})
         print(json.dumps({"progress": f"{drop} {name} {wall:.1f} s"}), file=sys.stderr, flush=True)

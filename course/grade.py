@@ -13,7 +13,7 @@ row per notebook: the points per question, the total, the status
 (``graded``; ``error`` when the file could not be graded at all, for instance
 a file that is not a notebook; ``timeout``) and the feedback: for each failed
 test, the first line of its message (for the hidden tests, the message of
-the ``thzuur_lib.exercises`` checker).  Without ``--autograder`` the default
+the ``thzuur_lib.presentation.exercises`` checker).  Without ``--autograder`` the default
 assignment is built first (``course/build.py``) if its autograder is
 missing or older than its source.
 """

@@ -1,4 +1,11 @@
-"""Shared test set-up: the browser tests and what they need.
+"""Shared test set-up: the small instances, the run cache, the tools, and the browser tests.
+
+Fixtures ``small_params`` / ``small_users`` (the one small instance of
+:data:`setups.SMALL`, N = 25, K = 2, and its paper drop), ``paper`` (Table 1
+and the authors' drop of users), ``run_cache`` (an empty run cache for one
+test, also as ``$THZUUR_CACHE``) and ``tool`` (``tool("browsercheck")``
+loads ``tools/browsercheck.py``).  The constants themselves are in
+``tests/setups.py``.
 
 Tests marked ``browser`` (``pytestmark = pytest.mark.browser``) drive Debian's
 Chromium through Playwright.  Without Chromium (or Playwright) they are
@@ -16,6 +23,9 @@ import os
 from pathlib import Path
 
 import pytest
+
+import thzuur_lib as tl
+from setups import SMALL, load_tool
 
 CHROMIUM = os.environ.get("THZUUR_CHROMIUM") or os.environ.get("CHROMIUM") or "/usr/bin/chromium"
 INSTALL_HINT = "apt-get install chromium"
@@ -69,3 +79,37 @@ def chromium() -> str:
         pytest.fail(f"{why}: install it (`{INSTALL_HINT}`); THZUUR_REQUIRE_BROWSER is set, "
                     "so the browser tests must run", pytrace=False)
     return CHROMIUM
+
+
+# ------------------------------------------------------------ shared set-ups
+@pytest.fixture(scope="session")
+def small_params() -> tl.Params:
+    """The small instance (:data:`setups.SMALL`: N = 25 slots, K = 2, circle start)."""
+    return SMALL
+
+
+@pytest.fixture(scope="session")
+def small_users(small_params):
+    """The paper's drop of users for :data:`setups.SMALL`, ``(2, 2)`` in m."""
+    return tl.paper_drop(small_params)
+
+
+@pytest.fixture(scope="session")
+def paper():
+    """``(Params(), ue)``: Table 1 and the authors' companion-code drop of users."""
+    p = tl.Params()
+    return p, tl.paper_drop(p)
+
+
+@pytest.fixture
+def run_cache(tmp_path, monkeypatch) -> Path:
+    """An empty run cache for one test (also ``$THZUUR_CACHE``, so defaults use it)."""
+    folder = tmp_path / "run-cache"
+    monkeypatch.setenv("THZUUR_CACHE", str(folder))
+    return folder
+
+
+@pytest.fixture(scope="session")
+def tool():
+    """``tool(name)``: the project tool ``tools/<name>.py`` as a module."""
+    return load_tool

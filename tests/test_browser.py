@@ -1,4 +1,4 @@
-"""The browser check (thzuur_lib.browsercheck) on a tiny two-page site.
+"""The browser check (tools/browsercheck.py) on a tiny two-page site.
 
 Needs Chromium at /usr/bin/chromium (Debian: ``apt-get install chromium``)
 and ``pip install playwright``; without them these tests are skipped with one
@@ -15,7 +15,9 @@ from pathlib import Path
 
 import pytest
 
-from thzuur_lib import browsercheck as bc
+from setups import ROOT, load_tool
+
+bc = load_tool("browsercheck")
 
 pytestmark = pytest.mark.browser  # skipped without Chromium, see conftest.py
 
@@ -192,12 +194,12 @@ def test_outside_request_is_blocked_and_fails(site_report):
 
 
 def test_cli_exit_codes(tmp_path, chromium):
-    out = subprocess.run([sys.executable, "-m", "thzuur_lib.browsercheck", str(tmp_path / "nope")],
+    out = subprocess.run([sys.executable, str(ROOT / "tools" / "browsercheck.py"), str(tmp_path / "nope")],
                          capture_output=True, text=True, timeout=60)
     assert out.returncode == 2 and "not a directory" in out.stderr
     site = make_site(tmp_path / "site", img="_images/missing.png")
     (site / "b.html").unlink()
-    out = subprocess.run([sys.executable, "-m", "thzuur_lib.browsercheck", str(site),
+    out = subprocess.run([sys.executable, str(ROOT / "tools" / "browsercheck.py"), str(site),
                           "--chromium", chromium],
                          capture_output=True, text=True, timeout=120)
     assert out.returncode == 1, out.stdout + out.stderr

@@ -1,4 +1,4 @@
-"""The verdict logic of thzuur_lib.claims on hand-made runs whose answer is known.
+"""The verdict logic of thzuur_lib.reproduce.claims on hand-made runs whose answer is known.
 
 No solver runs here: every run is a small dict with just the fields the
 claims read, built so that a claim clearly holds or clearly does not.
@@ -8,7 +8,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from thzuur_lib import claims as C
+from thzuur_lib.reproduce import claims as C
 
 N, K = 20, 5
 DT = 0.5

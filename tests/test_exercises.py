@@ -8,7 +8,7 @@ import pytest
 
 import thzuur_lib as tl
 from thzuur_lib import bounds
-from thzuur_lib import exercises as ex
+from thzuur_lib.presentation import exercises as ex
 from thzuur_lib.rates import snr_bs, snr_relay
 
 
@@ -150,17 +150,15 @@ def test_diagnose_generic():
 
 
 # ------------------------------------------------------- student edition
-def test_student_config_is_the_book_config_without_solutions():
+def test_student_config_is_the_book_config_without_solutions(tool):
     """_config_student.yml is generated from _config.yml: hide_solutions, shared cache, title."""
-    from pathlib import Path
-
     import yaml
+    from setups import ROOT as root
 
-    root = Path(__file__).resolve().parents[1]
     text = (root / "_config.yml").read_text()
     student_text = (root / "_config_student.yml").read_text()
-    assert student_text == ex.student_config(text), (
-        "_config_student.yml is out of date: run `python -m thzuur_lib.exercises --student-config`")
+    assert student_text == tool("student_config").student_config(text), (
+        "_config_student.yml is out of date: run `python tools/student_config.py`")
     book, student = yaml.safe_load(text), yaml.safe_load(student_text)
     assert student["sphinx"]["config"].pop("hide_solutions") is True
     assert student["execute"].pop("cache") == "_build/.jupyter_cache"

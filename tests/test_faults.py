@@ -23,7 +23,9 @@ from pathlib import Path
 import pytest
 
 import thzuur_lib as tl
+from setups import TINY
 from thzuur_lib import reproduce as R
+from thzuur_lib.reproduce import cache as RC
 from thzuur_lib import schemes as S
 
 HERE = Path(__file__).resolve()
@@ -111,7 +113,7 @@ def _check_cache_is_whole(cache: Path) -> None:
         warnings.simplefilter("error", R.CacheCorruptionWarning)
         for f in _entries(cache):
             data = json.loads(f.read_text())
-            assert R._read_entry(f, f.stem) is not None and data["cache_key"] == f.stem
+            assert RC._read_entry(f, f.stem) is not None and data["cache_key"] == f.stem
     assert not list(cache.rglob("*.corrupt"))
 
 
@@ -180,12 +182,12 @@ def test_sigint_mid_run_stops_cleanly_and_resumes(tmp_path, reference):
 
 
 def test_interrupted_write_leaves_no_entry(stubbed, tmp_path, monkeypatch):
-    p = tl.Params().replace(K=3, dt=0.2, T=7.0)
+    p = TINY
 
     def interrupted(src, dst):  # Ctrl-C between writing the file and renaming it
         raise KeyboardInterrupt
     with monkeypatch.context() as m:
-        m.setattr(R.os, "replace", interrupted)
+        m.setattr(RC.os, "replace", interrupted)
         with pytest.raises(KeyboardInterrupt):
             R.run_cached("initial", p, cache_dir=tmp_path)
     assert not _entries(tmp_path) and not list(tmp_path.rglob("*.tmp"))
@@ -241,7 +243,7 @@ def _damage(kind: str, path: Path) -> None:
 @pytest.mark.parametrize("kind", ["truncated", "empty", "binary", "flipped", "other-run",
                                   "not-a-run"])
 def test_damaged_file_is_detected_reported_and_recomputed(kind, stubbed, tmp_path):
-    p = tl.Params().replace(K=3, dt=0.2, T=7.0)
+    p = TINY
     a = R.run_cached("msee-mi", p, cache_dir=tmp_path)
     path = tmp_path / "msee-mi" / f"{a['cache_key']}.json"
     _damage(kind, path)
@@ -258,16 +260,16 @@ def test_damaged_file_is_detected_reported_and_recomputed(kind, stubbed, tmp_pat
 
 
 def test_entries_without_a_checksum_are_still_read(stubbed, tmp_path):
-    p = tl.Params().replace(K=3, dt=0.2, T=7.0)
+    p = TINY
     a = R.run_cached("initial", p, cache_dir=tmp_path)
     path = tmp_path / "initial" / f"{a['cache_key']}.json"
     d = json.loads(path.read_text())
-    assert d.pop(R._CHECKSUM)                   # written with a checksum ...
+    assert d.pop(RC._CHECKSUM)                   # written with a checksum ...
     path.write_text(json.dumps(d))              # ... and an older file without one
     with warnings.catch_warnings():
         warnings.simplefilter("error", R.CacheCorruptionWarning)
         b = R.run_cached("initial", p, cache_dir=tmp_path)
-    assert b["cache_hit"] is True and len(stubbed) == 1 and R._CHECKSUM not in b
+    assert b["cache_hit"] is True and len(stubbed) == 1 and RC._CHECKSUM not in b
 
 
 def test_damaged_file_is_reported_once_by_run_many_and_the_cli(stubbed, tmp_path, capsys):

@@ -16,27 +16,14 @@ About 30 s on the project's machine.
 """
 from __future__ import annotations
 
-import os
 import re
-import subprocess
 import sys
 from pathlib import Path
 
 import yaml
+from setups import MYST_HEADER, ROOT, book_config, build_book, write_book
 
-ROOT = Path(__file__).resolve().parents[1]
-
-PAGE = """---
-jupytext:
-  text_representation:
-    extension: .md
-    format_name: myst
-kernelspec:
-  display_name: Python 3
-  language: python
-  name: python3
----
-
+PAGE = MYST_HEADER + """
 # Fresh
 
 ```{code-cell} ipython3
@@ -55,26 +42,8 @@ The constant is {glue:text}`value`; execution token {glue:text}`token`.
 """
 
 
-def _config_text() -> str:
-    """The project's _config.yml, its paths made absolute, watching ``tinyconst``."""
-    cfg = (ROOT / "_config.yml").read_text()
-    cfg = cfg.replace("book/_static", str(ROOT / "book" / "_static"))
-    cfg = cfg.replace("book/references.bib", str(ROOT / "book" / "references.bib"))
-    cfg = re.sub(r": book/_ext\b", f": {ROOT / 'book' / '_ext'}", cfg)
-    cfg, n = re.subn(r"^(  config:)$", r"\1\n    library_hash_packages: [tinyconst]", cfg,
-                     count=1, flags=re.M)
-    assert n == 1
-    return cfg
-
-
 def _build(book: Path, lib: Path) -> str:
-    env = {k: v for k, v in os.environ.items() if not k.startswith("THZUUR_REPO")}
-    env["PYTHONPATH"] = os.pathsep.join([str(lib)] + [p for p in [env.get("PYTHONPATH")] if p])
-    jb = Path(sys.executable).with_name("jupyter-book")  # the venv's console script
-    out = subprocess.run([str(jb), "build", str(book), "-W", "-n", "--keep-going"],
-                         capture_output=True, text=True, timeout=300, env=env)
-    assert out.returncode == 0, out.stdout[-3000:] + out.stderr[-3000:]
-    return (book / "_build" / "html" / "fresh.html").read_text()
+    return (build_book(book, timeout=300, pythonpath=lib) / "fresh.html").read_text()
 
 
 def _glued(html: str) -> tuple[str, str]:
@@ -105,9 +74,8 @@ def test_changed_constant_reaches_the_page(tmp_path):
     book.mkdir()
     module = lib / "tinyconst.py"
     module.write_text("VALUE = 1.25\n")
-    (book / "_config.yml").write_text(_config_text())
-    (book / "_toc.yml").write_text("format: jb-book\nroot: fresh\n")
-    (book / "fresh.md").write_text(PAGE)
+    write_book(book, {"fresh": PAGE},
+               config=book_config("    library_hash_packages: [tinyconst]"))
 
     value, token = _glued(_build(book, lib))
     assert value == "1.25"

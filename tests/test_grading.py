@@ -6,7 +6,7 @@ reference solutions earn every point); ``course/grade.py`` grades a folder of
 notebooks into a CSV score table.  The submissions below are the student
 notebook with its four answer cells filled in: a correct one, a partly wrong
 one (three typical mistakes, each caught by a hidden test that calls a
-``thzuur_lib.exercises`` checker), a broken one (every function raises, one
+``thzuur_lib.presentation.exercises`` checker), a broken one (every function raises, one
 cell does not even parse) and a file that is not a notebook.
 """
 from __future__ import annotations

@@ -24,7 +24,9 @@ from pathlib import Path
 
 import pytest
 
-from thzuur_lib.browsercheck import CHROMIUM_ARGS
+from setups import load_tool
+
+CHROMIUM_ARGS = load_tool("browsercheck").CHROMIUM_ARGS
 
 pytestmark = pytest.mark.browser
 

@@ -6,8 +6,9 @@ build converts it, checked as nbformat v4, and executed top to bottom in a
 fresh kernel (as a reader who downloads it would), from book/ as the book
 build does.  Which chapters execute: all except the results chapter
 (book/results), which runs the five schemes over the figure sweeps (minutes
-even in its reduced mode) and is executed by the book build in CI anyway; it
-is converted and validated here like the others.  The others take 1 to 30 s
+even in its reduced mode) and is executed by the book build in CI anyway, and
+book/local_optima, which reads those runs; they are converted and validated
+here like the others.  The others take 1 to 30 s
 each on the project's machine (about 3 min in all, measured 2026-12-14).
 
 A tiny book built with the project's _config.yml checks that the download
@@ -16,24 +17,22 @@ repository or launch link appears without THZUUR_REPO_URL.
 """
 from __future__ import annotations
 
-import os
 import re
-import subprocess
 import sys
-from pathlib import Path
 
 import nbformat
 import pytest
 import yaml
-
-ROOT = Path(__file__).resolve().parents[1]
+from setups import MYST_HEADER, ROOT, build_book, load_tool, write_book
 sys.path.insert(0, str(ROOT / "book" / "_ext"))
 
 import notebook_downloads as nd  # noqa: E402
 import repo_links  # noqa: E402
 
 NOT_EXECUTED = {"book/results": "runs the five schemes over the sweeps (minutes); the book build "
-                                "in CI executes it"}
+                                "in CI executes it",
+                "book/local_optima": "reads the results chapter's runs (minutes from an empty "
+                                     "cache) and adds a dozen; the book build in CI executes it"}
 
 
 def _toc_files() -> list[str]:
@@ -127,17 +126,7 @@ def test_repo_links_only_with_a_url():
 
 
 # ---------------------------------------------------------- tiny book build
-TINY_PAGE = """---
-jupytext:
-  text_representation:
-    extension: .md
-    format_name: myst
-kernelspec:
-  display_name: Python 3
-  language: python
-  name: python3
----
-
+TINY_PAGE = MYST_HEADER + """
 (ch-tiny)=
 # Tiny
 
@@ -151,20 +140,7 @@ w.FloatSlider(value=0.3, description="a_f")
 @pytest.fixture(scope="module")
 def tiny_book(tmp_path_factory):
     """A one-page book built with the project's _config.yml (its paths adjusted)."""
-    d = tmp_path_factory.mktemp("tinybook")
-    cfg = (ROOT / "_config.yml").read_text()
-    cfg = cfg.replace("book/_static", str(ROOT / "book" / "_static"))
-    cfg = cfg.replace("book/references.bib", str(ROOT / "book" / "references.bib"))
-    cfg = re.sub(r": book/_ext\b", f": {ROOT / 'book' / '_ext'}", cfg)
-    (d / "_config.yml").write_text(cfg)
-    (d / "_toc.yml").write_text("format: jb-book\nroot: tiny\n")
-    (d / "tiny.md").write_text(TINY_PAGE)
-    env = {k: v for k, v in os.environ.items() if not k.startswith("THZUUR_REPO")}
-    jb = Path(sys.executable).with_name("jupyter-book")  # the venv's console script
-    out = subprocess.run([str(jb), "build", str(d), "-W", "-n", "--keep-going"],
-                         capture_output=True, text=True, timeout=600, env=env)
-    assert out.returncode == 0, out.stdout[-3000:] + out.stderr[-3000:]
-    return d / "_build" / "html"
+    return build_book(write_book(tmp_path_factory.mktemp("tinybook"), {"tiny": TINY_PAGE}))
 
 
 def test_tiny_book_offers_the_notebook_and_no_dead_links(tiny_book):
@@ -186,9 +162,7 @@ def test_tiny_book_offers_the_notebook_and_no_dead_links(tiny_book):
 
 @pytest.mark.browser
 def test_tiny_book_widgets_render_offline(tiny_book, chromium):
-    from thzuur_lib import browsercheck as bc
-
-    rep = bc.check_site(tiny_book, chromium=chromium, pages=["tiny.html"], timeout_s=20)
+    rep = load_tool("browsercheck").check_site(tiny_book, chromium=chromium, pages=["tiny.html"], timeout_s=20)
     assert rep.ok, rep.summary()
     assert rep.pages[0].n_widgets == 1 and rep.pages[0].n_widgets_rendered == 1
     assert rep.external == {}

@@ -38,7 +38,8 @@ def small_run(small):
 # ------------------------------------------------------------------ the model
 def test_model_is_dcp_and_dpp(small):
     params, ue, design = small
-    prob, var = p1.build_p1_model(design, params, ue, mu=0.01)
+    model = p1.build_p1_model(design, params, ue, mu=0.01)
+    prob, var = model.problem, model.variables
     assert prob.is_dcp()
     assert prob.is_dpp()
     assert var["zt"].shape == (params.N, params.K) and var["pt"].shape == (params.N, params.K)
@@ -84,7 +85,8 @@ def test_block_feasible_and_not_worse(small, small_run):
         np.testing.assert_array_equal(getattr(prop.design, name), getattr(design, name))
     info = prop.info
     assert info["relaxed_msee"] is not None and np.isfinite(info["relaxed_msee"])
-    assert len(info["exact_trace"]) == info["iterations"] == len(info["mu_trace"])
+    assert len(info["exact_trace"]) == info["iterations"] + 1 == len(info["mu_trace"]) + 1
+    assert info["exact_trace"][0] == info["start_value"]
     assert np.all(np.diff(info["mu_trace"]) >= 0)            # the penalty only grows
     assert prop.solver_s > 0 and prop.solve_s >= prop.solver_s * 0.5
     assert prop.model_value is not None and prop.model_value > 0

@@ -38,11 +38,11 @@ def _no_plus_asr(design, params, ue):
 # ------------------------------------------------------------------ models
 def test_models_are_dcp_and_p3_is_dpp(small):
     params, ue, d = small
-    prob2, var2 = build_p2_model(d, params, ue)
+    prob2 = build_p2_model(d, params, ue).problem
     assert prob2.is_dcp()
-    prob3, var3 = build_p3_model(d, params, ue)
+    prob3 = build_p3_model(d, params, ue).problem
     assert prob3.is_dcp() and prob3.is_dpp()
-    prob3b, _ = build_p3_model(d, params, ue, parametrized=False)
+    prob3b = build_p3_model(d, params, ue, parametrized=False).problem
     assert prob3b.is_dcp()
 
 
@@ -102,7 +102,7 @@ def test_p3_sca_model_nondecreasing(small):
     assert m.size >= 2
     assert np.all(np.diff(m) >= -1e-7 * np.abs(m[:-1]))
     assert m[0] >= prop.info["model_at_start"] - 1e-9
-    assert len(prop.info["exact_per_iter"]) == m.size + 1
+    assert len(prop.info["exact_trace"]) == m.size + 1
 
 
 def test_parametrized_and_rebuilt_agree(small):

@@ -54,7 +54,7 @@ def test_model_rate_is_tight_at_expansion_point(small):
     model = build_p45_model(d, p, ue)
     sl = _exact_slacks(model, d.q, d.v, p, ue)
     model.problem = model.assemble(model.par)
-    var = model.var
+    var = model.variables
     var["q"].value, var["r"].value, var["s"].value = d.q, sl["r"], sl["s"]
     var["w"].value, var["u"].value = sl["w"], sl["u"]
     g_ku, g_bu = normalised_gain_users(d.q, ue, p), normalised_gain_bs(d.q, p)
@@ -77,7 +77,7 @@ def test_model_rate_is_a_lower_bound_nearby(small):
         q = d.q + rng.normal(scale=2.0, size=d.q.shape)
         dk = distance_uav_users(q, ue, p.H)[nn, kk]
         db = distance_uav_bs(q, p.q_b, p.H)
-        var, par = model.var, model.par
+        var, par = model.variables, model.par
         var["q"].value = q
         var["r"].value = dk ** 2 * np.exp(p.a_f * dk) / _KAPPA
         var["w"].value = db ** 2 * np.exp(p.a_f * db) / _KAPPA
@@ -98,7 +98,7 @@ def test_pathloss_epigraph_is_exact(small, dist):
     p, ue, d = small
     model = build_p45_model(d, p, ue)
     _exact_slacks(model, d.q, d.v, p, ue)
-    var = model.var
+    var = model.variables
     prob = cp.Problem(cp.Minimize(cp.sum(var["r"]) + cp.sum(var["w"])),
                       model.problem.constraints + [var["q"] == d.q, var["v"] == d.v])
     prob.solve(solver=cp.CLARABEL)
@@ -124,7 +124,8 @@ def test_block_feasible_and_not_worse(small, small_result):
     np.testing.assert_array_equal(prop.design.pu, d.pu)
     np.testing.assert_array_equal(prop.design.zeta, d.zeta)
     info = prop.info
-    assert info["rounds"] >= 1 and len(info["lambda"]) == info["rounds"]
+    assert info["iterations"] >= 1 and len(info["lambda"]) == info["iterations"]
+    assert len(info["exact_trace"]) == info["iterations"] + 1
     # lambda is the exact ratio; B lambda / P_lim / 1e6 is the exact MSEE of the point
     lam0 = info["lambda"][0]
     assert math.isclose(p.B_hz * lam0 / p.P_lim / 1e6, before, rel_tol=1e-12)
@@ -176,3 +177,49 @@ def test_exact_ratio_units(small):
     m = evaluate(d, p, ue)
     assert math.isclose(p.B_hz * ratio / p.P_lim / 1e6, m.msee, rel_tol=1e-12)
     assert math.isclose(pf * p.P_lim, m.afpc, rel_tol=1e-12)
+
+
+def test_pairs_with_no_secrecy_rate_get_weight_zero(small):
+    """(.)^+ kept: with a slot whose secrecy rate is negative, the model rate at the
+    expansion point equals the exact ASR (with (.)^+), not the plain sum."""
+    p, ue, d = small
+    n_bad = int(np.argmax(d.zeta.sum(axis=1) > 0))       # a scheduled slot
+    pb = d.pb.copy()
+    pb[n_bad] = 0.0                                       # no jamming: the relay overhears
+    pk = d.pk.copy()
+    pk[n_bad] = p.pk_max * d.zeta[n_bad]                  # loud user, weak relay
+    pu = d.pu.copy()
+    pu[n_bad] = 1e-3
+    dd = d.with_(pb=pb, pk=pk, pu=pu)
+    g_ku, g_bu = normalised_gain_users(dd.q, ue, p), normalised_gain_bs(dd.q, p)
+    x = rate_bs(dd.zeta, dd.pk, dd.pu, dd.pb, g_ku, g_bu) - rate_relay(dd.zeta, dd.pk, dd.pb,
+                                                                      g_ku, g_bu)
+    assert x[n_bad].min() < 0                              # the case is what it claims
+    model = build_p45_model(dd, p, ue)
+    sl = _exact_slacks(model, dd.q, dd.v, p, ue)
+    assert model.par["pair_on"].sum() == len(model.pairs) - 1
+    var = model.variables
+    var["q"].value, var["r"].value, var["s"].value = dd.q, sl["r"], sl["s"]
+    var["w"].value, var["u"].value = sl["w"], sl["u"]
+    np.testing.assert_allclose(var["rate"].value, evaluate(dd, p, ue).asr, rtol=1e-9,
+                               atol=1e-12)
+    assert np.max(var["rate"].value - 0.5 * x.mean(axis=0)) > 1e-6   # the plain sum is lower
+
+
+def test_model_optimum_is_not_below_a_converged_point():
+    """The expansion point is feasible for (P4.5) with value 0, so the solver's optimum is
+    >= 0.  At MSEE-FPow's final design (N = 50, K = 3) with a 1 mm trust radius, Clarabel
+    returned -2.3e-4 (optimal_inaccurate) before the objective was scaled
+    (``p4_trajectory.OBJECTIVE_SCALE``)."""
+    from thzuur_lib import run_scheme
+    from thzuur_lib.subproblems.common import solve_model
+    from thzuur_lib.subproblems.p4_trajectory import P4_ATTEMPTS
+    p = Params().replace(K=3, dt=0.2)
+    ue = paper_drop(p)
+    d = run_scheme("msee-fpow", p, ue).design
+    model = build_p45_model(d, p, ue)
+    lam = exact_ratio(d, p, ue)[2]
+    model.set_point(d.q, d.v, lam, 1e-3, p, ue)
+    sol = solve_model(model.problem, P4_ATTEMPTS)
+    assert sol.status == cp.OPTIMAL
+    assert float(model.variables["psi"].value) - lam * float(model.variables["omega"].value) > -1e-6

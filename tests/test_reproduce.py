@@ -14,7 +14,9 @@ import numpy as np
 import pytest
 
 import thzuur_lib as tl
+from thzuur_lib import cli
 from thzuur_lib import reproduce as R
+from thzuur_lib.reproduce import cache as RC
 from thzuur_lib import schemes as S
 from thzuur_lib.initial import initial_design
 from thzuur_lib.metrics import evaluate
@@ -80,7 +82,7 @@ def test_cache_is_invalidated_by_params_drop_scheme_and_source(calls, tmp_path, 
     assert len(calls) == 4
     R.run_cached(R.Job("initial", p.replace(a_f=0.01)), cache_dir=tmp_path)  # cached
     assert len(calls) == 4
-    monkeypatch.setattr(R, "source_hash", lambda: "a changed library")
+    monkeypatch.setattr(RC, "source_hash", lambda: "a changed library")
     R.run_cached("initial", p, cache_dir=tmp_path)
     assert len(calls) == 5
     monkeypatch.setattr(tl, "__version__", "9.9.9")
@@ -216,20 +218,20 @@ def test_reproduce_tiny_writes_every_file(calls, tmp_path):
 def test_cli_parser_and_errors(calls, tmp_path, capsys):
     parser = argparse.ArgumentParser()
     sub = parser.add_subparsers(dest="command")
-    R.add_reproduce_parser(sub)
+    cli.add_reproduce_parser(sub)
     args = parser.parse_args(["reproduce", "--out", str(tmp_path / "o"), "--mode", "tiny",
                               "--no-progress", "--cache", str(tmp_path / "c"),
                               "--figures", "fig2,fig10"])
-    assert args.func is R.cmd_reproduce and args.jobs == 1 and args.backend == "loky"
-    assert R.cmd_reproduce(args) == 0
+    assert args.func is cli.cmd_reproduce and args.jobs == 1 and args.backend == "loky"
+    assert cli.cmd_reproduce(args) == 0
     assert "mode tiny" in capsys.readouterr().out
     assert (tmp_path / "o" / "fig10.png").exists() and not (tmp_path / "o" / "fig3.png").exists()
     bad = parser.parse_args(["reproduce", "--out", str(tmp_path / "o"), "--jobs", "0"])
     with pytest.raises(ValueError, match="--jobs"):
-        R.cmd_reproduce(bad)
+        cli.cmd_reproduce(bad)
     bad = parser.parse_args(["reproduce", "--out", str(tmp_path / "o"), "--scheduler", "tcp://x:1"])
     with pytest.raises(ValueError, match="only used with --backend dask"):
-        R.cmd_reproduce(bad)
+        cli.cmd_reproduce(bad)
 
 
 def test_bad_arguments_raise_value_error(calls, tmp_path):

@@ -1,4 +1,4 @@
-"""The stress command (thzuur_lib.stress) and the command line's bad-input handling.
+"""The stress command (thzuur_lib.reproduce.stress) and the command line's bad-input handling.
 
 The real runs here are tiny (one short setting, MSEE-FPow or the initial
 design); the verdicts are also checked on fake schemes that fall, crash or
@@ -17,9 +17,10 @@ from pathlib import Path
 import pytest
 
 import thzuur_lib as tl
+from setups import TINY
 from thzuur_lib import cli
 from thzuur_lib import schemes as S
-from thzuur_lib import stress as ST
+from thzuur_lib.reproduce import stress as ST
 from thzuur_lib.geometry import UsersOutsideRingWarning
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -157,7 +158,7 @@ def test_stress_counts_falls_crashes_and_infeasible_designs(fakes, capsys):
 def test_p1_steps_when_the_relay_is_off_in_some_slots():
     from thzuur_lib.blocks import apply_block
     from thzuur_lib.subproblems import solve_p1
-    p = tl.Params().replace(K=3, dt=0.2, T=7.0)
+    p = TINY
     ue = tl.user_positions(p, drop="paper")
     d = tl.initial_design(p)
     pu = d.pu.copy()

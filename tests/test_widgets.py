@@ -1,4 +1,4 @@
-"""The book's widgets driven from Python (no browser): thzuur_lib.widgets."""
+"""The book's widgets driven from Python (no browser): thzuur_lib.presentation.widgets."""
 from __future__ import annotations
 
 import matplotlib
@@ -9,11 +9,11 @@ import numpy as np
 import pytest
 
 import thzuur_lib as tl
+from setups import SMALL
 from thzuur_lib import bcd
+from thzuur_lib import reproduce as R
 from thzuur_lib import schemes as sch
-from thzuur_lib import widgets as wd
-
-SMALL = tl.Params().replace(K=2, T=10.0, dt=0.4)  # N = 25
+from thzuur_lib.presentation import widgets as wd
 
 
 def _titles(fig):
@@ -124,30 +124,33 @@ def counting(monkeypatch):
     return calls
 
 
-def test_panel_cache(counting):
+def test_panel_uses_the_run_cache(counting, run_cache):
     pan = wd.OptimisationPanel(SMALL, scheme="initial", build_widget=False)
-    assert pan.last_figure is None and pan.n_runs == 0
+    assert pan.last_figure is None and pan.n_runs == 0 and pan.cache_dir == run_cache
     r1 = pan.run()
-    assert len(counting) == 1 and pan.n_runs == 1 and r1.report.feasible
+    assert len(counting) == 1 and pan.n_runs == 1 and r1.feasible and not r1.cache_hit
     assert pan.last_figure is not None
-    r2 = pan.run()  # same setting: from the cache, no new computation
-    assert r2 is r1 and len(counting) == 1
+    r2 = pan.run()  # same setting: from the run cache, no new computation
+    assert r2.cache_hit and r2.msee == r1.msee and len(counting) == 1 and pan.n_runs == 1
     pan.set(a_f=0.01)
-    assert pan.key() not in pan.cache
     pan.run()
     assert len(counting) == 2
     fig_a = pan.last_figure
     pan.set(a_f=SMALL.a_f)  # back to a setting already run: shown at once
-    assert len(counting) == 2 and pan.last_result is r1 and pan.last_figure is not fig_a
+    assert len(counting) == 2 and pan.last_result.msee == r1.msee and pan.last_figure is not fig_a
     assert "cached" in pan.status
-    assert set(pan.cache) == {("initial", wd._params_key(SMALL), "paper"),
-                              ("initial", wd._params_key(SMALL.replace(a_f=0.01)), "paper")}
-    # the key holds scheme, sorted-JSON parameters and the drop
-    pan.set(drop=3)
-    assert pan.key() == ("initial", wd._params_key(SMALL), 3)
+    # the runs are the disk cache's, the one reproduce reads: one file per setting
+    assert len(list((run_cache / "initial").glob("*.json"))) == 2
+    assert R.run_cached(R.Job("initial", SMALL.replace(a_f=0.01)), cache_dir=run_cache)["cache_hit"]
+    # a new panel (a new session) shows the run at once
+    again = wd.OptimisationPanel(SMALL, scheme="initial", build_widget=False)
+    assert again.last_result.msee == r1.msee and "cached" in again.status and len(counting) == 2
+    # the job holds scheme, parameters and the drop
+    pan.set(drop=" 3 ")
+    assert pan.job() == R.Job("initial", SMALL, 3)
 
 
-def test_panel_end_to_end_plots(counting):
+def test_panel_end_to_end_plots(counting, run_cache):
     pan = wd.OptimisationPanel(SMALL, scheme="initial")
     assert "fake" in pan._scheme.options
     pan._scheme.value = "fake"  # as a user picking from the dropdown
@@ -168,7 +171,7 @@ def test_panel_end_to_end_plots(counting):
     assert pan._image.value[:4] == b"\x89PNG"
 
 
-def test_panel_invalid_setting_and_failure(counting, monkeypatch):
+def test_panel_invalid_setting_and_failure(counting, monkeypatch, run_cache):
     pan = wd.OptimisationPanel(SMALL, build_widget=False)
     pan.set(T=1.2)
     assert pan.run() is None and "no cyclic path" in pan.message
@@ -181,12 +184,12 @@ def test_panel_invalid_setting_and_failure(counting, monkeypatch):
     monkeypatch.setitem(sch.SCHEMES, "boom", boom)
     pan.set(T=10.0, scheme="boom")
     assert pan.run() is None and "solver exploded" in pan.message
-    assert pan.key() not in pan.cache
+    assert not (run_cache / "boom").exists()  # a failed run leaves nothing in the cache
     with pytest.raises(ValueError, match="unknown scheme"):
         pan.set(scheme="nope")
 
 
-def test_panel_bar_follows_the_driver_and_tqdm_is_restored(monkeypatch):
+def test_panel_bar_follows_the_driver_and_tqdm_is_restored(monkeypatch, run_cache):
     """The panel stands in for bcd's tqdm during a run only, also when the run fails."""
     original = bcd.tqdm
 
@@ -208,14 +211,14 @@ def test_panel_bar_follows_the_driver_and_tqdm_is_restored(monkeypatch):
     assert pan._bar.description == "failed"
 
 
-def test_panel_runs_the_paper_setup_with_a_moving_bar():
+def test_panel_runs_the_paper_setup_with_a_moving_bar(run_cache):
     """The default panel is the paper's setup (N = 100, K = 5); one MSEE-Seq run on it."""
     original = bcd.tqdm
     pan = wd.OptimisationPanel(scheme="msee-seq")
     assert pan.params == tl.Params() and (pan.params.N, pan.params.K) == (100, 5)
     res = pan.run()
-    assert res.report.feasible and res.params.N == 100 and res.ue.shape == (5, 2)
-    assert res.metrics.msee > res.msee_history[0]  # the optimisation gained
+    assert res.feasible and res.params.N == 100 and res.ue.shape == (5, 2)
+    assert res.msee > res.msee_history[0]  # the optimisation gained
     steps = [t for t in pan.progress_trace if "/" in t[2]]
     # one bar step per block step of the driver, against one fixed cap
     assert [v for v, _, _ in steps] == list(range(1, len(res.records) + 1))
@@ -224,5 +227,5 @@ def test_panel_runs_the_paper_setup_with_a_moving_bar():
     assert pan._bar.value == pan._bar.max and pan._bar.description == "done"
     assert f"{len(res.records)} iterations" in pan._bar_text.value
     assert bcd.tqdm is original  # restored after the run
-    print(f"\npanel, paper setup, msee-seq: {res.wall_s:.1f} s, MSEE {res.metrics.msee:.3f} Mbit/J, "
+    print(f"\npanel, paper setup, msee-seq: {res.wall_s:.1f} s, MSEE {res.msee:.3f} Mbit/J, "
           f"{len(res.records)} block steps")

@@ -34,7 +34,8 @@ from .design import Design
 from .metrics import evaluate
 from .params import Params
 
-__all__ = ["run_sequential", "run_max_improvement", "iteration_record", "TIGHT_OPTIONS"]
+__all__ = ["run_sequential", "run_max_improvement", "iteration_record", "TIGHT_OPTIONS",
+           "check_block_options"]
 
 #: Block options of the *tight* phase (see the module docstring): (P1) waits four
 #: non-improving solves instead of three, (P4) stalls at a 0.02 % rise instead of 0.2 %.
@@ -49,6 +50,39 @@ def _options(b: str, opts: dict, tight: bool, tight_options: dict) -> dict:
 def _blocks():
     from .subproblems import BLOCKS
     return BLOCKS
+
+
+def check_block_options(blocks: Sequence[str], *option_sets: dict | None) -> None:
+    """``ValueError`` for a block name or a block option that does not exist.
+
+    A block's failure never stops a run (:func:`~thzuur_lib.blocks.apply_block`
+    records it), so a misspelt option would otherwise only show as a block
+    that is rejected at every visit.
+    """
+    from .subproblems import block_options
+    fns = _blocks()
+    for b in blocks:
+        if b not in fns:
+            raise ValueError(f"unknown block {b!r}; choose from {', '.join(fns)}")
+    for opts in option_sets:
+        for b, o in (opts or {}).items():
+            if b not in fns:
+                raise ValueError(f"options for unknown block {b!r}; choose from {', '.join(fns)}")
+            takes = block_options(fns[b])
+            unknown = [] if takes is None else sorted(set(o) - set(takes))
+            if unknown:
+                raise ValueError(f"unknown option(s) {unknown} for block {b}; it takes "
+                                 f"{', '.join(takes)}")
+
+
+def _setup(design, params, ue, blocks, objective, eps1, block_options, tight_options):
+    """What both drivers start from: eps1, the options, the start value and history."""
+    eps1 = params.eps1 if eps1 is None else eps1
+    opts = block_options or {}
+    tight_opts = TIGHT_OPTIONS if tight_options is None else tight_options
+    check_block_options(blocks, opts, tight_opts)
+    cur = objective_value(design, params, ue, objective)
+    return eps1, opts, tight_opts, cur, [evaluate(design, params, ue).msee]
 
 
 def iteration_record(it: int, block: str, design: Design, params: Params, ue, t0: float,
@@ -78,14 +112,11 @@ def run_sequential(design: Design, params: Params, ue: np.ndarray, blocks: Seque
         One per block step: block, verdict, solver status and times, MSEE,
         MASR, AFPC.
     """
-    eps1 = params.eps1 if eps1 is None else eps1
+    eps1, opts, tight_opts, cur, history = _setup(design, params, ue, blocks, objective, eps1,
+                                                  block_options, tight_options)
     fns = _blocks()
-    opts = block_options or {}
-    tight_opts = TIGHT_OPTIONS if tight_options is None else tight_options
     tight = False
     t0 = time.perf_counter()
-    cur = objective_value(design, params, ue, objective)
-    history = [evaluate(design, params, ue).msee]
     records = []
     it = 0
     with _bar(progress, max_passes * len(blocks), desc) as bar:
@@ -129,13 +160,10 @@ def run_max_improvement(design: Design, params: Params, ue: np.ndarray, blocks: 
     Returns ``(design, history, records)`` as :func:`run_sequential`; each
     record's ``steps`` holds the outcome of every block of that round.
     """
-    eps1 = params.eps1 if eps1 is None else eps1
-    opts = block_options or {}
-    tight_opts = TIGHT_OPTIONS if tight_options is None else tight_options
+    eps1, opts, tight_opts, cur, history = _setup(design, params, ue, blocks, objective, eps1,
+                                                  block_options, tight_options)
     tight = False
     t0 = time.perf_counter()
-    cur = objective_value(design, params, ue, objective)
-    history = [evaluate(design, params, ue).msee]
     records = []
     parallel = None
     if n_jobs != 1 and len(blocks) > 1:

@@ -9,8 +9,8 @@ import numpy as np
 
 from .params import Params
 
-__all__ = ["distance_uav_users", "distance_uav_bs", "thz_gain", "gain_users", "gain_bs",
-           "normalised_gain_users", "normalised_gain_bs"]
+__all__ = ["distance_uav_users", "distance_uav_bs", "thz_gain", "inverse_path_loss",
+           "gain_users", "gain_bs", "normalised_gain_users", "normalised_gain_bs"]
 
 
 def distance_uav_users(q: np.ndarray, ue: np.ndarray, H: float) -> np.ndarray:
@@ -45,6 +45,25 @@ def thz_gain(d, beta0: float, a_f: float):
     """
     d = np.asarray(d, dtype=float)
     return beta0 * np.exp(-a_f * d) / d ** 2
+
+
+def inverse_path_loss(d, a_f: float):
+    """d^2 exp(a_f d), the inverse of Eq. (1)'s gain up to beta0: h = beta0 / (d^2 exp(a_f d)).
+
+    The trajectory block (P4) bounds this function of the distance (the
+    constraints (43e), (43f); Lemma 3's ``x^2 exp(p x)``).
+
+    Parameters
+    ----------
+    d : array, m
+    a_f : float, 1/m
+
+    Returns
+    -------
+    array, m^2 (same shape as ``d``)
+    """
+    d = np.asarray(d, dtype=float)
+    return d ** 2 * np.exp(a_f * d)
 
 
 def gain_users(q, ue, params: Params) -> np.ndarray:

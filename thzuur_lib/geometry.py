@@ -24,10 +24,11 @@ from pathlib import Path
 
 import numpy as np
 
+from .channel import thz_gain
 from .params import Params
 
 __all__ = ["paper_drop", "random_drop", "user_positions", "load_ue_file", "check_users",
-           "UsersOutsideRingWarning"]
+           "parse_drop", "UsersOutsideRingWarning"]
 
 _TOL = 1e-9
 
@@ -78,7 +79,7 @@ def check_users(params: Params, ue) -> np.ndarray:
     # farthest the UAV can be from each user inside C14's disc of radius R2
     d_far = np.sqrt((r + params.R2) ** 2 + params.H ** 2)
     with np.errstate(under="ignore", over="ignore"):
-        g_far = params.beta0 * np.exp(-params.a_f * d_far) / d_far ** 2 / params.N0
+        g_far = thz_gain(d_far, params.beta0, params.a_f) / params.N0
     dead = np.flatnonzero(~(np.isfinite(g_far) & (g_far > 0)))
     if dead.size:
         k = int(dead[0])
@@ -97,19 +98,52 @@ def check_users(params: Params, ue) -> np.ndarray:
     return arr
 
 
-def user_positions(params: Params, drop: str | None = "paper", seed: int | None = None,
+def parse_drop(drop) -> str | int:
+    """A drop of users as ``"paper"`` or an integer seed >= 0; ``ValueError`` otherwise.
+
+    The one reader of a drop, used by the command line (``--drop``,
+    ``--seed``), the reproduction jobs and the widgets' text field: it takes
+    ``"paper"`` (any case, or ``None`` / ``""``), an integer, or an integer
+    typed as text (``" 7 "``).
+
+    Examples
+    --------
+    >>> parse_drop("Paper"), parse_drop(" 7 "), parse_drop(3)
+    ('paper', 7, 3)
+    """
+    if drop is None:
+        return "paper"
+    if isinstance(drop, (int, np.integer)) and not isinstance(drop, bool):
+        seed = int(drop)
+    elif isinstance(drop, str):
+        text = drop.strip().lower()
+        if text in ("paper", ""):
+            return "paper"
+        try:
+            seed = int(text)
+        except ValueError:
+            raise ValueError(f"unknown drop {drop!r}: a drop must be 'paper' or an integer "
+                             "seed >= 0") from None
+    else:
+        raise ValueError(f"unknown drop {drop!r}: a drop must be 'paper' or an integer seed >= 0")
+    if seed < 0:
+        raise ValueError(f"seed must be an integer >= 0, got {drop!r}")
+    return seed
+
+
+def user_positions(params: Params, drop: str | int | None = "paper", seed: int | None = None,
                    coords=None) -> np.ndarray:
     """User coordinates ``(K, 2)`` in m from one of the three sources.
 
-    Exactly one of ``coords``, ``seed`` or ``drop`` decides (in that order).
+    Exactly one of ``coords``, ``seed`` or ``drop`` decides (in that order);
+    ``drop`` is read by :func:`parse_drop` (``"paper"`` or a seed).
     """
     if coords is not None:
         return check_users(params, coords)
     if seed is not None:
         return random_drop(params, seed)
-    if drop == "paper" or drop is None:
-        return paper_drop(params)
-    raise ValueError(f"unknown drop {drop!r}; use 'paper', a seed, or explicit coordinates")
+    drop = parse_drop(drop)
+    return paper_drop(params) if drop == "paper" else random_drop(params, drop)
 
 
 def load_ue_file(path: str | Path) -> np.ndarray:

@@ -16,7 +16,7 @@ from .params import Params
 from .power import flight_power
 from .rates import average_secrecy_rate
 
-__all__ = ["Metrics", "evaluate", "asr", "see", "msee", "masr", "afpc"]
+__all__ = ["Metrics", "evaluate", "asr", "see", "msee", "masr", "afpc", "mbit_per_joule"]
 
 
 @dataclass(frozen=True)
@@ -49,6 +49,33 @@ class Metrics:
                 "masr_bps_per_hz": self.masr}
 
 
+def mbit_per_joule(rate, power, params: Params):
+    """Eq. (20) in Mbit/J: ``B rate / power / 1e6``.
+
+    The one place where a secrecy rate per Hz and a flight power become a
+    secrecy energy efficiency; the blocks use it for their model values too.
+
+    Parameters
+    ----------
+    rate : float or array, bps/Hz
+        An (average) secrecy rate, e.g. ASR_k of Eq. (19) divided by B.
+    power : float or array, W
+        The flight power it is spent against, e.g. the AFPC.
+    params : Params
+        For the bandwidth ``B_hz`` (Hz).
+
+    Returns
+    -------
+    float or array, Mbit/J
+
+    Examples
+    --------
+    >>> round(mbit_per_joule(1.0, 100.0, Params()), 6)   # 10 GHz, 1 bps/Hz, 100 W
+    100.0
+    """
+    return params.B_hz * rate / power / 1e6
+
+
 def asr(design: Design, params: Params, ue: np.ndarray) -> np.ndarray:
     """ASR of each user, bps/Hz, shape ``(K,)`` (Eq. (19) / B)."""
     g_ku = normalised_gain_users(design.q, ue, params)
@@ -63,7 +90,7 @@ def afpc(design: Design, params: Params) -> float:
 
 def see(design: Design, params: Params, ue: np.ndarray) -> np.ndarray:
     """Eq. (20): SEE of each user, Mbit/J: B ASR_k / mean(P_f) / 1e6."""
-    return params.B_hz * asr(design, params, ue) / afpc(design, params) / 1e6
+    return mbit_per_joule(asr(design, params, ue), afpc(design, params), params)
 
 
 def msee(design: Design, params: Params, ue: np.ndarray) -> float:
@@ -80,5 +107,5 @@ def evaluate(design: Design, params: Params, ue: np.ndarray) -> Metrics:
     """All exact figures of a design at once."""
     a = asr(design, params, ue)
     p = afpc(design, params)
-    s = params.B_hz * a / p / 1e6
+    s = mbit_per_joule(a, p, params)
     return Metrics(asr=a, afpc=p, see=s, msee=float(s.min()), masr=float(a.min()))

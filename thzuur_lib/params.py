@@ -27,6 +27,8 @@ import math
 from dataclasses import dataclass, field
 from typing import Any, Mapping
 
+import numpy as np
+
 __all__ = ["Params", "C13_MODES", "C3_MODES", "BETA0_MODES", "SPEED_OF_LIGHT"]
 
 SPEED_OF_LIGHT = 299_792_458.0  # m/s
@@ -283,6 +285,17 @@ class Params:
         """Bound on ||v[n+1] - v[n]|| used for C13, m/s (per the ``c13_mode``)."""
         return self.a_max if self.c13_mode == "per-slot" else self.a_max * self.dt
 
+    def slot_times(self) -> np.ndarray:
+        """Start time of each slot, ``(n - 1) delta_t`` for n = 1..N, shape ``(N,)``, s.
+
+        C11 moves the UAV from ``q[n]`` to ``q[n+1]`` with the velocity
+        ``v[n]`` held over slot n, so ``q[n]`` (and every quantity of slot n)
+        belongs to the slot's start: slot 1 at t = 0 s (the UAV at q_I), the
+        last slot at ``T - delta_t``.  Every time axis of the library, the
+        widgets and the book uses this one.
+        """
+        return np.arange(self.N) * self.dt
+
     # ---------------------------------------------------------------- helpers
     DERIVED = ("N", "beta0", "beta0_formula", "sigma2_w_hz", "N0", "P0", "nu0", "Pi",
                "U_tip", "P_hover", "R_u", "dv_max")
@@ -347,6 +360,26 @@ class Params:
             for name in self.DERIVED:
                 out[name] = getattr(self, name)
         return out
+
+    @classmethod
+    def from_dict(cls, d: Mapping[str, Any]) -> "Params":
+        """The inverse of :meth:`to_dict`: a Params from its fields (lists become tuples).
+
+        Derived entries (:attr:`DERIVED`) are ignored; any other unknown name
+        raises ``ValueError``.
+
+        Examples
+        --------
+        >>> p = Params().replace(T=7.0)
+        >>> Params.from_dict(p.to_dict()) == p
+        True
+        """
+        names = {f.name for f in dataclasses.fields(cls)}
+        unknown = sorted(set(d) - names - set(cls.DERIVED))
+        if unknown:
+            raise ValueError(f"unknown parameter name(s) {unknown}; valid names: {sorted(names)}")
+        return cls(**{k: (tuple(v) if isinstance(v, list) else v) for k, v in d.items()
+                      if k in names})
 
     def with_network_power(self, p_ave: float) -> "Params":
         """The paper's Fig. 9 split of an average network power p_ave (W).

@@ -12,7 +12,8 @@ import numpy as np
 from .params import Params
 
 __all__ = ["blade_profile_power", "parasite_power", "induced_power", "flight_power",
-           "flight_power_terms", "speed_of_least_power", "average_flight_power"]
+           "flight_power_terms", "speed_of_least_power", "average_flight_power",
+           "lowest_flight_power"]
 
 
 def _speed(v) -> np.ndarray:
@@ -74,3 +75,10 @@ def speed_of_least_power(params: Params) -> float:
                           bounds=(0.0, params.v_max), method="bounded",
                           options={"xatol": 1e-8})
     return float(res.x)
+
+
+def lowest_flight_power(params: Params) -> float:
+    """The least flight power P_f(v) (W) over the speeds 0 <= v <= v_max, Eq. (11).
+
+    No trajectory can average less, so no P_lim below it is feasible."""
+    return float(flight_power(np.array(speed_of_least_power(params)), params))

@@ -20,7 +20,7 @@ from .metrics import Metrics, evaluate
 from .params import Params
 
 __all__ = ["RunResult", "SCHEMES", "register_scheme", "run_scheme", "scheme_names",
-           "InfeasibleStartError", "BLOCK_CONSTRAINTS"]
+           "InfeasibleStartError", "block_constraints"]
 
 
 @dataclass
@@ -131,15 +131,17 @@ class InfeasibleStartError(ValueError):
     """
 
 
-#: The constraints each block can change (through the variables it optimises).
-BLOCK_CONSTRAINTS = {"p1": ("C1", "C2", "C3", "C4"), "p2": ("C5", "C6"), "p3": ("C7", "C8"),
-                     "p4": ("C9", "C10", "C11", "C12", "C13", "C14")}
+def block_constraints() -> dict:
+    """The constraints each block can change (``subproblems.BLOCK_SPECS``), by block name."""
+    from .subproblems.common import BLOCK_SPECS
+    return {b: spec.constraints for b, spec in BLOCK_SPECS.items()}
 
 
 def _check_start(name: str, design: Design, params: Params, blocks, objective: str) -> None:
     rep = check_constraints(design, params)
     failed = [c for c in rep.failed() if not (objective == "masr" and c == "C9")]
-    stuck = [c for c in failed if not any(c in BLOCK_CONSTRAINTS[b] for b in blocks)]
+    can = block_constraints()
+    stuck = [c for c in failed if not any(c in can[b] for b in blocks)]
     if stuck:
         what = ", ".join(f"{c} by {rep[c].violation:.3g} {rep[c].unit}".strip() for c in stuck)
         raise InfeasibleStartError(

@@ -1,4 +1,4 @@
-"""The four convex blocks of Section III, one module each.
+"""The four convex blocks of Section III, one module each, on one protocol.
 
 =====================  ==========================================  ===================
 block                  paper                                       function
@@ -11,8 +11,12 @@ block                  paper                                       function
 
 Each ``solve_pX(design, params, ue, objective="msee", **options)`` returns a
 :class:`~thzuur_lib.blocks.BlockProposal`; :func:`~thzuur_lib.blocks.apply_block`
-applies the acceptance rule.
+applies the acceptance rule.  :mod:`~thzuur_lib.subproblems.common` holds the
+protocol they share (build a model, set its point, solve; one ``info``
+schema) and :data:`BLOCK_SPECS` what each block changes; (P1)'s rounding and
+repair live in :mod:`~thzuur_lib.subproblems.p1_rounding`.
 """
+from .common import BLOCK_SPECS, INFO_KEYS, block_options
 from .p1_schedule_power import solve_p1
 from .p2_relay_power import solve_p2
 from .p3_jamming_power import solve_p3
@@ -20,4 +24,5 @@ from .p4_trajectory import solve_p4
 
 BLOCKS = {"p1": solve_p1, "p2": solve_p2, "p3": solve_p3, "p4": solve_p4}
 
-__all__ = ["solve_p1", "solve_p2", "solve_p3", "solve_p4", "BLOCKS"]
+__all__ = ["solve_p1", "solve_p2", "solve_p3", "solve_p4", "BLOCKS", "BLOCK_SPECS",
+           "INFO_KEYS", "block_options"]

@@ -61,22 +61,22 @@ import numpy as np
 
 from .. import bounds
 from .. import solver as _solver
-from ..blocks import BlockProposal, failed_constraints
+from ..blocks import BlockProposal
 from ..channel import normalised_gain_bs, normalised_gain_users
-from ..constraints import c3_average
 from ..design import Design
 from ..metrics import evaluate
 from ..params import Params
 from ..power import flight_power
+from .common import (affine_coefficients, check_objective, exact_value, rate_weight,
+                     report_value, solve_model)
+from .p1_rounding import (ZT_FLOOR, binary_candidates, recover_power, repair_schedule,
+                          round_schedule, round_schedule_argmax)
 
 __all__ = ["solve_p1", "build_p1_model", "p1_model_for", "P1_ATTEMPTS", "p1_coefficients", "round_schedule",
            "repair_schedule", "recover_power", "round_schedule_argmax", "P1Model", "ZT_FLOOR", "MU_RESTART"]
 
 #: Penalty price used after the first outer round when ``mu0 = 0``.
 MU_RESTART = 1e-3
-
-#: Floor on the expansion point zt0 in f1_ub (its gradient is 0/0 at zt0 = 0).
-ZT_FLOOR = 1e-6
 
 
 #: Fallback chain of this block: Clarabel with a duality-gap tolerance of 1e-6 (the
@@ -89,11 +89,6 @@ ZT_FLOOR = 1e-6
 P1_ATTEMPTS = (("clarabel-gap1e-6", cp.CLARABEL, {**_solver.CLARABEL_BASE,
                                                    "tol_gap_abs": 1e-6, "tol_gap_rel": 1e-6}),
                _solver.ATTEMPTS[1])
-
-
-def _solve(prob: cp.Problem):
-    """``_solver.solve_problem`` (a module attribute, so tests can replace it) with P1_ATTEMPTS."""
-    return _solver.solve_problem(prob, attempts=P1_ATTEMPTS)
 
 
 # ---------------------------------------------------------------- coefficients
@@ -124,7 +119,7 @@ def p1_coefficients(design: Design, params: Params, ue: np.ndarray) -> dict:
     B = g_ku / (pb * g_bu + 1.0)
     C = np.broadcast_to(g_bu * pu, (N, K)).copy()
     D = (g_bu * (pu + pb) + 1.0) / g_ku
-    return {"B": B, "C": C, "D": D, "scale": 1.0 / (2.0 * N * np.log(2.0)),
+    return {"B": B, "C": C, "D": D, "scale": rate_weight(N),
             "pf_mean": float(np.mean(flight_power(design.v, params)))}
 
 
@@ -139,11 +134,7 @@ def _f1_ub_affine(zt0: np.ndarray, pt0: np.ndarray, c: np.ndarray):
     """
     x0 = np.maximum(np.asarray(zt0, dtype=float), ZT_FLOOR)
     y0 = np.maximum(np.asarray(pt0, dtype=float), 0.0)
-    zero = np.zeros_like(x0)
-    one = np.ones_like(x0)
-    a0 = bounds.f1_ub(zero, zero, x0, y0, c)
-    gx = bounds.f1_ub(one, zero, x0, y0, c) - a0
-    gy = bounds.f1_ub(zero, one, x0, y0, c) - a0
+    a0, (gx, gy) = affine_coefficients(lambda x, y: bounds.f1_ub(x, y, x0, y0, c), 2)
     return a0, gx, gy
 
 
@@ -175,7 +166,7 @@ class P1Model:
     def __init__(self, coef: dict, params: Params):
         N, K = coef["B"].shape
         self.N, self.K = N, K
-        scale = 1.0 / (2.0 * N * np.log(2.0))
+        scale = rate_weight(N)
         zt = cp.Variable((N, K), nonneg=True, name="zt")
         pt = cp.Variable((N, K), nonneg=True, name="pt")
         t = cp.Variable(name="t")
@@ -262,8 +253,8 @@ def p1_model_for(coef: dict, params: Params) -> P1Model:
 
 
 def build_p1_model(design: Design, params: Params, ue: np.ndarray, mu: float = 0.0,
-                   zt0: np.ndarray | None = None, pt0: np.ndarray | None = None):
-    """Build the (P1.2) model at an expansion point.
+                   zt0: np.ndarray | None = None, pt0: np.ndarray | None = None) -> P1Model:
+    """A fresh (P1.2) model, set at an expansion point.
 
     Parameters
     ----------
@@ -278,176 +269,15 @@ def build_p1_model(design: Design, params: Params, ue: np.ndarray, mu: float = 0
 
     Returns
     -------
-    problem : cvxpy.Problem
-        DCP and DPP.
-    variables : dict
-        ``zt``, ``pt`` (N, K), ``t``, ``eta``; plus ``"model"``, the
-        :class:`P1Model` (its parameters can be reset with ``set_point``).
+    P1Model
+        ``problem`` is DCP and DPP; ``variables`` holds ``zt``, ``pt`` (N, K),
+        ``t`` and ``eta``; :meth:`P1Model.set_point` moves the point.
     """
-    coef = p1_coefficients(design, params, ue)
-    model = P1Model(coef, params)
+    model = P1Model(p1_coefficients(design, params, ue), params)
     z0 = design.zeta if zt0 is None else zt0
     p0 = design.pk * design.zeta if pt0 is None else pt0
     model.set_point(z0, p0, mu)
-    return model.problem, {**model.variables, "model": model}
-
-
-# ------------------------------------------------------------ round and repair
-def round_schedule(zt: np.ndarray) -> np.ndarray:
-    """Round a relaxed schedule to the nearest integer, ``floor(zt + 0.5)``.
-
-    ``zt`` is clipped to ``[0, 1]`` first.  Ties at 0.5 round up, so a slot
-    with two users at 0.5 gets two ones; :func:`repair_schedule` fixes that.
-    (The paper writes the bracket of its Notation as a ceiling, errata
-    item 7; with ``+ 0.5`` only the floor means "round to nearest".)
-
-    Parameters
-    ----------
-    zt : (N, K) array
-
-    Returns
-    -------
-    (N, K) array of 0.0 / 1.0
-    """
-    z = np.clip(np.asarray(zt, dtype=float), 0.0, 1.0)
-    return np.floor(z + 0.5)
-
-
-def recover_power(zt: np.ndarray, pt: np.ndarray, eps: float = ZT_FLOOR) -> np.ndarray:
-    """``p_k = pt / zt`` (W), 0 where ``zt <= eps``."""
-    zt = np.asarray(zt, dtype=float)
-    pt = np.asarray(pt, dtype=float)
-    out = np.zeros_like(pt)
-    m = zt > eps
-    out[m] = pt[m] / zt[m]
-    return out
-
-
-def repair_schedule(zeta: np.ndarray, zt: np.ndarray, pk: np.ndarray,
-                    params: Params) -> tuple[np.ndarray, np.ndarray, dict]:
-    """Make a rounded schedule and its powers satisfy C1 to C4.
-
-    Steps, in order:
-
-    1. **C1.** ``zeta`` is forced to {0, 1} (values >= 0.5 become 1).
-    2. **C2.** In a slot with more than one 1 (possible only through ties at
-       0.5), keep the user with the largest relaxed ``zt`` (the first such
-       user on exact ties) and set the others to 0.
-    3. **Power off where unscheduled.** ``p_k = 0`` where ``zeta = 0``.
-    4. **C4.** Clip ``p_k`` to ``[0, p_k^max]``.
-    5. **C3.** If ``(1/N) sum_n sum_k zeta p_k > p_k^ave`` (rounding a share
-       of 0.6 up to 1 raises the energy the user spends), scale all
-       ``p_k`` down by ``p_k^ave / average`` (a hair below, so the checker's
-       tolerance is not needed).
-
-    Parameters
-    ----------
-    zeta : (N, K) array
-        Rounded schedule (from :func:`round_schedule`).
-    zt : (N, K) array
-        Relaxed schedule, used to break C2 ties.
-    pk : (N, K) array, W
-        Recovered powers ``pt / zt``.
-    params : Params
-
-    Returns
-    -------
-    zeta : (N, K) array
-    pk : (N, K) array, W
-    info : dict
-        ``c2_slots`` (slots where users were dropped), ``powered_off``
-        (entries with ``p_k > 0`` set to 0), ``clipped`` (entries clipped to
-        ``[0, p_k^max]``), ``c3_scale`` (factor applied to all powers, 1.0
-        when C3 held), ``slots_changed`` (slots whose schedule or powers the
-        repair changed).
-    """
-    z = (np.asarray(zeta, dtype=float) >= 0.5).astype(float)
-    zt = np.asarray(zt, dtype=float)
-    p = np.array(pk, dtype=float, copy=True)
-    p0 = p.copy()
-    z_in = z.copy()
-    N = z.shape[0]
-    # C2: at most one user per slot
-    many = np.where(z.sum(axis=1) > 1)[0]
-    for n in many:  # only tie slots, typically none
-        cand = np.where(z[n] > 0)[0]
-        keep = cand[np.argmax(zt[n, cand])]
-        z[n] = 0.0
-        z[n, keep] = 1.0
-    # powers off where unscheduled
-    tiny = 1e-6 * params.pk_max        # below this a power change is numerical noise
-    off = (z == 0) & (np.abs(p) > tiny)
-    p[z == 0] = 0.0
-    # C4
-    clipped = (p < 0) | (p > params.pk_max)
-    p = np.clip(p, 0.0, params.pk_max)
-    # C3
-    ave = np.max(c3_average(z, p, params))  # shared budget, or the worst user's
-    scale = 1.0
-    if ave > params.pk_ave:
-        scale = params.pk_ave / ave * (1.0 - 1e-12)
-        p = p * scale
-    changed = np.any((z != z_in) | (np.abs(p - p0) > tiny), axis=1)
-    info = {"c2_slots": int(len(many)), "powered_off": int(off.sum()),
-            "clipped": int(clipped.sum()), "c3_scale": float(scale),
-            "slots_changed": int(changed.sum()), "slots": int(N)}
-    return z, p, info
-
-
-def round_schedule_argmax(zt: np.ndarray, floor: float = 0.05) -> np.ndarray:
-    """Give each slot to the user with the largest relaxed share (if at least ``floor``).
-
-    A second rounding of a relaxed schedule, used beside :func:`round_schedule`:
-    where the relaxation time-shares a slot between two users at about 0.5
-    each, rounding to the nearest integer gives the slot to both (and the
-    repair to one) or, below 0.5, to nobody, which wastes the slot; the
-    argmax keeps every slot that the relaxation uses.
-
-    Parameters
-    ----------
-    zt : (N, K) array
-    floor : float
-        Slots whose largest share is below this stay empty.
-
-    Returns
-    -------
-    (N, K) array of 0.0 / 1.0, at most one 1 per row (C1, C2).
-    """
-    z = np.clip(np.asarray(zt, dtype=float), 0.0, 1.0)
-    out = np.zeros_like(z)
-    rows = np.where(z.max(axis=1) >= floor)[0]
-    out[rows, np.argmax(z[rows], axis=1)] = 1.0
-    return out
-
-
-def _binary_candidates(design: Design, zt: np.ndarray, pt: np.ndarray, params: Params):
-    """The binary designs made from a relaxed iterate, each with its repair info.
-
-    1. nearest rounding (:func:`round_schedule`) with ``p_k = pt / zt``;
-    2. argmax rounding (:func:`round_schedule_argmax`) with ``p_k = pt``: the
-       energy the relaxation gave the user in the slot, spread over the whole
-       slot (so C3 holds as in the relaxation, and by the concavity of the
-       rate in the power the slot carries at least as many bits).
-    Both go through :func:`repair_schedule`.
-    """
-    out = []
-    pk = recover_power(zt, pt)
-    zeta = round_schedule(zt)
-    rounded = int(np.sum(np.abs(zeta - np.clip(zt, 0, 1)) > 1e-6))
-    z1, p1_, rep = repair_schedule(zeta, zt, pk, params)
-    rep.update(rounded_entries=rounded, rounding="nearest")
-    out.append((design.with_(zeta=z1, pk=p1_), rep))
-    zeta = round_schedule_argmax(zt)
-    if not np.array_equal(zeta, z1):
-        z2, p2_, rep = repair_schedule(zeta, zt, np.where(zeta > 0, pt, 0.0), params)
-        rep.update(rounded_entries=int(np.sum(np.abs(zeta - np.clip(zt, 0, 1)) > 1e-6)),
-                   rounding="argmax")
-        out.append((design.with_(zeta=z2, pk=p2_), rep))
-    return out
-
-
-def _feasible(design: Design, params: Params, objective: str) -> bool:
-    return not failed_constraints(design, params, objective)[1]
+    return model
 
 
 def _value(m, objective: str) -> float:
@@ -460,7 +290,7 @@ def solve_p1(design: Design, params: Params, ue: np.ndarray, objective: str = "m
              max_iter: int = 30, mu0: float = 3e-3, mu_factor: float = 3.0,
              bin_tol: float = 1e-3, patience: int | None = 3, stall_tol: float = 1e-5,
              resume: bool = True, resume_steps: int = 2, mu_resume: float = 0.03,
-             **options) -> BlockProposal:
+             ) -> BlockProposal:
     """Block (P1): penalty SCA over (zt, pt), then round and repair.
 
     Parameters
@@ -523,10 +353,7 @@ def solve_p1(design: Design, params: Params, ue: np.ndarray, objective: str = "m
         ``exact`` values of the rounded designs), the repair counts of the
         returned design, timings and the solver attempts.
     """
-    if objective not in ("msee", "masr"):
-        raise ValueError(f"objective must be 'msee' or 'masr', got {objective!r}")
-    if options:
-        raise TypeError(f"unknown option(s) for solve_p1: {sorted(options)}")
+    check_objective(objective)
     t_start = time.perf_counter()
     m0 = evaluate(design, params, ue)
     start_value = _value(m0, objective)
@@ -536,8 +363,6 @@ def solve_p1(design: Design, params: Params, ue: np.ndarray, objective: str = "m
     coef = p1_coefficients(design, params, ue)
     model = p1_model_for(coef, params)
     build_s = time.perf_counter() - t_build
-    to_unit = ((lambda t: params.B_hz * t / coef["pf_mean"] / 1e6) if objective == "msee"
-               else (lambda t: t))
 
     zt0 = np.array(design.zeta, dtype=float)
     pt0 = np.array(design.pk * design.zeta, dtype=float)
@@ -548,7 +373,8 @@ def solve_p1(design: Design, params: Params, ue: np.ndarray, objective: str = "m
         # below the price at which the previous visit ended
         mu = max(mu, mu_resume, float(resumed_from) / mu_factor ** resume_steps)
     mu_start = mu
-    trace = {"mu": [], "eta": [], "t": [], "max_frac": [], "exact": [], "relaxed_exact": [],
+    trace = {"mu": [], "eta": [], "t": [], "max_frac": [], "exact": [start_value],
+             "relaxed_exact": [], "statuses": [],
              "attempts": [], "solver_s": [], "wall_s": [], "outer": []}
     solver_s = 0.0
     status = "not run"
@@ -565,7 +391,7 @@ def solve_p1(design: Design, params: Params, ue: np.ndarray, objective: str = "m
                 break
             model.set_point(zt0, pt0, mu)
             try:
-                sinfo = _solve(model.problem)
+                sinfo = solve_model(model.problem, P1_ATTEMPTS)
             except Exception as exc:  # cvxpy errors must not crash the block
                 status = f"exception: {type(exc).__name__}: {str(exc)[:120]}"
                 stop = "solver_failure"
@@ -574,9 +400,11 @@ def solve_p1(design: Design, params: Params, ue: np.ndarray, objective: str = "m
             solver_s += sinfo.solver_s
             status = sinfo.status
             trace["attempts"].append(sinfo.attempt)
+            trace["statuses"].append(sinfo.status)
             trace["solver_s"].append(sinfo.solver_s)
             trace["wall_s"].append(sinfo.wall_s)
             if not sinfo.ok or model.zt.value is None:
+                trace["exact"].append(None)
                 # one failed solve raises the price once (a larger penalty pulls the
                 # relaxation towards the binary start, which is better conditioned);
                 # a second failure ends the visit
@@ -596,10 +424,10 @@ def solve_p1(design: Design, params: Params, ue: np.ndarray, objective: str = "m
             relaxed_val = _value(evaluate(relaxed, params, ue), objective)
             # the best feasible rounding (each candidate evaluated and checked once);
             # the nearest rounding stands in the trace when none is feasible
-            scored = [(_value(evaluate(c, params, ue), objective), c, r)
-                      for c, r in _binary_candidates(design, zt, pt, params)]
-            ok = [x for x in scored if np.isfinite(x[0]) and _feasible(x[1], params, objective)]
-            val, cand, rep = max(ok, key=lambda x: x[0]) if ok else scored[0]
+            scored = [(*exact_value(c, params, ue, objective), c, r)
+                      for c, r in binary_candidates(design, zt, pt, params)]
+            ok = [x for x in scored if np.isfinite(x[0]) and x[1]]
+            val, _, cand, rep = max(ok, key=lambda x: x[0]) if ok else scored[0]
             trace["mu"].append(mu)
             trace["eta"].append(eta)
             trace["t"].append(t_val)
@@ -652,7 +480,8 @@ def solve_p1(design: Design, params: Params, ue: np.ndarray, objective: str = "m
         "mu_trace": trace["mu"], "eta_trace": trace["eta"], "t_trace": trace["t"],
         "max_frac_trace": trace["max_frac"], "exact_trace": trace["exact"],
         "relaxed_exact_trace": trace["relaxed_exact"], "outer_trace": trace["outer"],
-        "attempts": trace["attempts"], "solver_s_trace": trace["solver_s"],
+        "attempts": trace["attempts"], "statuses": trace["statuses"],
+        "solver_s_trace": trace["solver_s"],
         "solve_wall_trace": trace["wall_s"], "build_s": build_s,
         "is_dpp": bool(model.problem.is_dpp()),
         "repair": (best["repair"] if improved else (last["repair"] if last else None)),
@@ -663,5 +492,5 @@ def solve_p1(design: Design, params: Params, ue: np.ndarray, objective: str = "m
         status = f"{status} (no improvement, input design returned)"
     info.update(mu_start=mu_start, mu_end=float(mu))
     return BlockProposal(design=out_design, status=status, solve_s=wall, solver_s=solver_s,
-                         model_value=(to_unit(model_t) if model_t is not None else None),
+                         model_value=report_value(model_t, coef["pf_mean"], params, objective),
                          info=info)

@@ -21,26 +21,27 @@ Each (P3.1) is a restriction of (P3) that is tight at ``p_b^(l)``, so the
 model value does not fall from round to round.  The variable is the scaled
 power ``y = p_b / p_b^max``.  The expansion point enters through two
 ``cp.Parameter`` vectors (intercept and slope of the tangent), so the
-problem is compiled once (DPP) and only re-solved in later rounds.
+problem is compiled once (DPP) and only re-solved in later rounds.  The
+block follows the protocol of :mod:`~thzuur_lib.subproblems.common`.
 """
 from __future__ import annotations
 
 import time
+from dataclasses import dataclass, field
 
 import cvxpy as cp
 import numpy as np
 
 from .. import bounds
-from .. import solver as _solver
 from ..blocks import BlockProposal
-from ..channel import normalised_gain_bs, normalised_gain_users
 from ..design import Design
 from ..metrics import evaluate
 from ..params import Params
-from .p2_relay_power import (_active_pairs, _check_objective, _exact, _project_power,
-                             _to_report)
+from .common import (ScheduledPairs, check_objective, exact_value, new_info, power_block_doc,
+                     pair_channel, power_from_solution, record_solve, report_value,
+                     solve_model)
 
-__all__ = ["solve_p3", "build_p3_model", "p3_constants", "p3_model_value_at",
+__all__ = ["solve_p3", "build_p3_model", "P3Model", "p3_constants", "p3_model_value_at",
            "p3_exact_value_at"]
 
 
@@ -49,7 +50,7 @@ def p3_constants(design: Design, params: Params, ue: np.ndarray):
 
     Returns
     -------
-    pairs : ActivePairs
+    pairs : ScheduledPairs
     H : (M,) array, W
         ``H_kn = g_ku p_k p_u``.
     I : (M,) array, W
@@ -59,13 +60,8 @@ def p3_constants(design: Design, params: Params, ue: np.ndarray):
     Kc : (M,) array, W
         ``K_n = 1 / g_bu`` (per pair).
     """
-    g_ku = normalised_gain_users(design.q, ue, params)
-    g_bu = normalised_gain_bs(design.q, params)
-    pairs = _active_pairs(design)
-    n, k = pairs.n, pairs.k
-    sk = design.pk[n, k] * g_ku[n, k]
-    gb = g_bu[n]
-    pu = design.pu[n]
+    pairs, sk, gb = pair_channel(design, params, ue)
+    pu = design.pu[pairs.n]
     H = sk * pu
     I = (pu * gb + sk + 1.0) / gb
     J = sk / gb
@@ -105,8 +101,41 @@ def p3_exact_value_at(pb: np.ndarray, design: Design, params: Params, ue: np.nda
     return np.asarray(pairs.A @ r).ravel()
 
 
+@dataclass
+class P3Model:
+    """The convex model (P3.1) at an expansion point ``p_b^(l)``.
+
+    Attributes
+    ----------
+    problem : cvxpy.Problem
+        ``maximize t``; DCP, and DPP when ``parametrized``.
+    variables : dict
+        ``"y"`` (N,) scaled power ``p_b / p_b^max``, ``"pb"`` the expression in
+        W, ``"t"`` (bps/Hz), ``"rate"`` (K,); with ``parametrized`` also the
+        tangent's parameters ``"c0"`` (intercept) and ``"slope"``.
+    pairs : ScheduledPairs
+    parametrized : bool
+    """
+
+    problem: cp.Problem
+    variables: dict
+    pairs: ScheduledPairs
+    parametrized: bool
+    consts: tuple = field(repr=False, default=())
+
+    def set_point(self, pb0: np.ndarray) -> None:
+        """Move the tangent f3 to the expansion point ``pb0`` (W, shape (N,))."""
+        if not self.parametrized:
+            raise RuntimeError("model built with parametrized=False: rebuild it")
+        if self.pairs.M:
+            H, I = self.consts
+            c0, s = _tangent_coeffs(np.asarray(pb0, dtype=float)[self.pairs.n], H, I)
+            self.variables["c0"].value = c0
+            self.variables["slope"].value = s
+
+
 def build_p3_model(design: Design, params: Params, ue: np.ndarray, pb0: np.ndarray | None = None,
-                   parametrized: bool = True):
+                   parametrized: bool = True) -> P3Model:
     """The convex model (P3.1) at the expansion point ``pb0`` (default ``design.pb``).
 
     Parameters
@@ -119,16 +148,8 @@ def build_p3_model(design: Design, params: Params, ue: np.ndarray, pb0: np.ndarr
         Expansion point of the tangent f3.
     parametrized : bool
         If True the tangent's intercept and slope are ``cp.Parameter``s
-        (DPP: compile once, call ``variables["set_point"](pb0)`` to move the
-        point); if False they are numpy constants (rebuild per round).
-
-    Returns
-    -------
-    problem : cvxpy.Problem
-        ``maximize t``; DCP, and DPP when ``parametrized``.
-    variables : dict
-        ``"y"`` (N,) scaled power ``p_b / p_b^max``, ``"pb"`` the expression in
-        W, ``"t"`` (bps/Hz), ``"pairs"``, ``"set_point"`` (callable).
+        (DPP: compile once, then :meth:`P3Model.set_point` moves the point);
+        if False they are numpy constants (rebuild per round).
     """
     N = design.N
     pb0 = design.pb if pb0 is None else np.asarray(pb0, dtype=float)
@@ -138,48 +159,35 @@ def build_p3_model(design: Design, params: Params, ue: np.ndarray, pb0: np.ndarr
     pb = params.pb_max * y
     cons = [y >= 0, y <= 1, cp.sum(y) / N <= params.pb_ave / params.pb_max]
     c0, s = _tangent_coeffs(pb0[pairs.n], H, I)
-    holder: dict = {}
+    variables: dict = {"y": y, "pb": pb, "t": t}
     if pairs.M:
         pbp = pb[pairs.n]
         if parametrized:
             c0_p = cp.Parameter(pairs.M, name="f3_intercept", value=c0)
             s_p = cp.Parameter(pairs.M, name="f3_slope", value=s)
             lin = c0_p + cp.multiply(s_p, pbp)
-            holder.update(c0=c0_p, slope=s_p)
+            variables.update(c0=c0_p, slope=s_p)
         else:
             lin = bounds.f3(pbp, pb0[pairs.n], H, I)
         r = lin - bounds.f44_cvx(pbp + Kc, J)          # (M,) concave, nats
         rate = pairs.A @ r                              # (K,) bps/Hz
     else:
         rate = cp.Constant(np.zeros(pairs.K))
+    variables["rate"] = rate
     cons.append(rate >= t)
     prob = cp.Problem(cp.Maximize(t), cons)
-
-    def set_point(new_pb0):
-        if not parametrized:
-            raise RuntimeError("model built with parametrized=False: rebuild it")
-        if pairs.M:
-            c0n, sn = _tangent_coeffs(np.asarray(new_pb0, dtype=float)[pairs.n], H, I)
-            holder["c0"].value = c0n
-            holder["slope"].value = sn
-
-    return prob, {"y": y, "pb": pb, "t": t, "pairs": pairs, "set_point": set_point,
-                  "rate": rate, **holder}
+    return P3Model(prob, variables, pairs, bool(parametrized), (H, I))
 
 
+@power_block_doc("p_b")
 def solve_p3(design: Design, params: Params, ue: np.ndarray, objective: str = "msee",
              tol: float = 1e-4, max_iter: int = 30, parametrized: bool = True,
-             idle_power: str = "zero", **options) -> BlockProposal:
+             idle_power: str = "zero") -> BlockProposal:
     """Block (P3.1): optimise the jamming power ``p_b`` by SCA.
 
     Parameters
     ----------
-    design : Design
-        Current feasible design.
-    params : Params
-    ue : (K, 2) array, m
-    objective : {"msee", "masr"}
-        Same block problem (max min_k ASR_k); the unit of ``model_value`` differs.
+    {parameters}
     tol : float
         Stop when the model value's fractional increase is below ``tol``.
     max_iter : int
@@ -187,27 +195,22 @@ def solve_p3(design: Design, params: Params, ue: np.ndarray, objective: str = "m
     parametrized : bool
         Use ``cp.Parameter`` for the expansion point (compile once) or
         rebuild the problem each round.
-    idle_power : {"zero", "keep"}
-        ``p_b`` in slots without an active pair: 0 W (default) or the solver's.
-    **options
-        Ignored.
 
     Returns
     -------
     BlockProposal
         The best exact-feasible iterate (never worse than ``design``).
-        ``info``: ``model_per_iter`` (bps/Hz), ``exact_per_iter`` (objective
-        unit; entry 0 is the start), ``model_report_per_iter``, ``iterations``,
-        ``statuses``, ``attempts``, ``best_iter``, ``stop_reason``,
-        ``wall_per_iter`` and ``first_solve_wall_s`` (includes cvxpy's compilation).
+        ``info``: the keys of :data:`~thzuur_lib.subproblems.common.INFO_KEYS`,
+        and ``model_per_iter`` (bps/Hz), ``model_report_per_iter`` (objective
+        unit), ``model_at_start``, ``wall_per_iter`` and ``first_solve_wall_s``
+        (includes cvxpy's compilation).
     """
-    _check_objective(objective)
+    check_objective(objective)
     t0 = time.perf_counter()
-    start_val, _ = _exact(design, params, ue, objective)
+    start_val, _ = exact_value(design, params, ue, objective)
     afpc = evaluate(design, params, ue).afpc
-    info: dict = {"exact_per_iter": [start_val], "model_per_iter": [],
-                  "model_report_per_iter": [], "statuses": [], "attempts": [],
-                  "wall_per_iter": [], "parametrized": bool(parametrized)}
+    info = new_info(start_val, model_per_iter=[], model_report_per_iter=[], wall_per_iter=[],
+                    parametrized=bool(parametrized))
     best, best_val, best_t, best_iter = design, start_val, None, 0
     solver_s = 0.0
     status = "not run"
@@ -215,52 +218,51 @@ def solve_p3(design: Design, params: Params, ue: np.ndarray, objective: str = "m
     try:
         t_prev = float(np.min(p3_model_value_at(pb0, pb0, design, params, ue)))
         info["model_at_start"] = t_prev
-        prob, var = build_p3_model(design, params, ue, pb0, parametrized=parametrized)
-        info["is_dpp"] = bool(prob.is_dpp())
-        empty = var["pairs"].users_without_pairs()
+        tb = time.perf_counter()
+        model = build_p3_model(design, params, ue, pb0, parametrized=parametrized)
+        info["build_s"] = time.perf_counter() - tb
+        info["is_dpp"] = bool(model.problem.is_dpp())
+        empty = model.pairs.users_without_pairs()
         if empty:
-            return BlockProposal(design, status=f"skipped: users {empty} have no active slot",
+            info["stop"] = f"skipped: users {empty} have no active slot"
+            return BlockProposal(design, status=info["stop"],
                                  solve_s=time.perf_counter() - t0, info=info)
-        info["stop_reason"] = "max_iter"
+        info["stop"] = "max_iter"
         for it in range(1, max_iter + 1):
             if it > 1:
                 if parametrized:
-                    var["set_point"](pb0)
+                    model.set_point(pb0)
                 else:
-                    prob, var = build_p3_model(design, params, ue, pb0, parametrized=False)
-            sinfo = _solver.solve_problem(prob)
+                    model = build_p3_model(design, params, ue, pb0, parametrized=False)
+            sinfo = solve_model(model.problem)
+            record_solve(info, sinfo)
             solver_s += sinfo.solver_s
             status = sinfo.status
-            info["statuses"].append(sinfo.status)
-            info["attempts"].append(sinfo.attempt)
             info["wall_per_iter"].append(sinfo.wall_s)
-            if not sinfo.ok or var["y"].value is None:
-                info["stop_reason"] = f"solver: {sinfo.status} ({'; '.join(sinfo.log)})"
+            y = model.variables["y"]
+            if not sinfo.ok or y.value is None:
+                info["stop"] = f"solver: {sinfo.status} ({'; '.join(sinfo.log)})"
+                info["exact_trace"].append(None)
                 break
-            t_val = float(var["t"].value)
-            pb_new = params.pb_max * np.asarray(var["y"].value, dtype=float)
-            if idle_power == "zero":
-                used = np.zeros(design.N, dtype=bool)
-                used[var["pairs"].n] = True
-                pb_new = np.where(used, pb_new, 0.0)
-            pb_new = _project_power(pb_new, params.pb_max, params.pb_ave)
+            t_val = float(model.variables["t"].value)
+            pb_new = power_from_solution(y.value, params.pb_max, params.pb_ave, model.pairs,
+                                         idle_power)
             cand = design.with_(pb=pb_new)
-            val, feasible = _exact(cand, params, ue, objective)
+            val, feasible = exact_value(cand, params, ue, objective)
             info["model_per_iter"].append(t_val)
-            info["model_report_per_iter"].append(_to_report(t_val, afpc, params, objective))
-            info["exact_per_iter"].append(val)
+            info["model_report_per_iter"].append(report_value(t_val, afpc, params, objective))
+            info["exact_trace"].append(val)
             if feasible and np.isfinite(val) and val > best_val:
                 best, best_val, best_t, best_iter = cand, val, t_val, it
             pb0 = pb_new
             if t_val - t_prev <= tol * max(abs(t_prev), 1e-12):
-                info["stop_reason"] = f"converged (fractional increase < {tol:g})"
+                info["stop"] = f"converged (fractional increase < {tol:g})"
                 break
             t_prev = t_val
     except (cp.error.SolverError, cp.error.DCPError, ArithmeticError, ValueError) as exc:
         info["error"] = f"{type(exc).__name__}: {str(exc)[:200]}"
-        info["stop_reason"] = "exception"
+        info["stop"] = "exception"
         status = f"error: {type(exc).__name__}"
-    info["iterations"] = len(info["model_per_iter"])
     info["best_iter"] = best_iter
     if info["wall_per_iter"]:
         info["first_solve_wall_s"] = info["wall_per_iter"][0]
@@ -269,5 +271,5 @@ def solve_p3(design: Design, params: Params, ue: np.ndarray, objective: str = "m
     model_t = best_t if best_t is not None else (info["model_per_iter"][-1]
                                                   if info["model_per_iter"] else None)
     return BlockProposal(best, status=status, solve_s=time.perf_counter() - t0,
-                         solver_s=solver_s, model_value=_to_report(model_t, afpc, params, objective),
+                         solver_s=solver_s, model_value=report_value(model_t, afpc, params, objective),
                          info=info)

@@ -22,7 +22,7 @@ Bounds used (one source of truth: :mod:`thzuur_lib.bounds`):
   ``f44_lb`` for ``ln(1 + SNR_u) = f42(s, w) - f44(w)``;
 * ``f43_lb`` for (48d) and ``dist_sq_lin`` for the last constraint of (P4.5).
 
-Two departures from the printed model, both keep (P4.5) a *restriction*
+Three departures from the printed model; each keeps (P4.5) a *restriction*
 (every feasible point of the model is feasible for (P4) with an exact
 objective at least the model's):
 
@@ -38,6 +38,13 @@ objective at least the model's):
    (P4.5) gives an equivalent route through ``t1 >= d^2``,
    ``t2 >= a_f t1^{3/2}``, ``t2 + rel_entr(t1, r/c0) <= 0``; it is exact too,
    but it prints the constraint as ``... >= y``, the non-convex direction.)
+3. The ``(.)^+`` of the secrecy rate (Eq. (19)) is kept.  (The paper drops
+   it before Section III, since the optimum's rates are positive.)  A
+   scheduled pair whose secrecy rate is not positive at the expansion point
+   enters (48c) with weight 0 (its exact contribution is ``[x]^+ >= 0``),
+   the others with weight 1 (``x <= [x]^+``).  Summing ``x`` over every
+   scheduled pair, as printed, is a restriction too, but it is not tight at
+   the point when some pair is negative.
 
 Because every bound is global and tight at the expansion point, the exact
 Dinkelbach objective cannot fall in exact arithmetic.  The trust region
@@ -60,23 +67,14 @@ The model can be built DPP (``dpp=True``: expansion point, ``lambda`` and
 takes about 11 s against 0.2 s for a plain rebuild, so by default every round
 rebuilds the problem with constants.  Either way the affine bounds are
 evaluated through the :mod:`~thzuur_lib.bounds` functions at unit points to
-obtain their coefficients (see :func:`_affine_coeffs`), so no formula is
+obtain their coefficients (see :func:`~thzuur_lib.subproblems.common.affine_coefficients`), so no formula is
 re-implemented here.
 
-Solver.  Near a Dinkelbach fixed point the objective ``psi - lambda omega``
-tends to 0, so Clarabel's relative and absolute gap tests (1e-8) both
-become an absolute test on a number of about 0.04, and on this
-exponential-cone model Clarabel stops ``AlmostSolved`` (gap about 5e-7,
-residuals about 1e-11).  The library's fallback chain would then spend
-about 30 to 50 s per round in robust Clarabel and SCS.  This block therefore
-passes its own chain :data:`P4_ATTEMPTS` to
-:func:`thzuur_lib.solver.solve_problem`, starting with Clarabel at a gap
-tolerance of 1e-6 (100 times below ``eps2``), then robust Clarabel; every
-point is evaluated exactly afterwards anyway.  SCS is left out: on the
-drops where it was reached (seed 3, MSEE-MI) it took about 7 s for one
-round whose answer the acceptance rule then rejected.  A round that both
-attempts fail is handled like a rejected one (trust radius halved, at most
-two failures in a row).
+Solver.  The block passes its own chain :data:`P4_ATTEMPTS` (Clarabel at a gap
+of 1e-6, then robust Clarabel; no SCS) and scales the objective by
+:data:`OBJECTIVE_SCALE`; the comments there give the measurements.  A round
+that both attempts fail is handled like a rejected one (trust radius halved,
+at most two failures in a row).
 """
 from __future__ import annotations
 
@@ -90,35 +88,55 @@ import numpy as np
 from .. import bounds as _b
 from .. import solver as _solver
 from ..blocks import BlockProposal, failed_constraints
-from ..channel import distance_uav_bs, distance_uav_users
+from ..channel import (distance_uav_bs, distance_uav_users, inverse_path_loss,
+                       normalised_gain_bs, normalised_gain_users)
 from ..design import Design
 from ..metrics import evaluate
 from ..params import Params
+from ..rates import rate_bs, rate_relay
+from .common import (affine_coefficients, check_objective, new_info, record_solve, report_value,
+                     scheduled_pairs, solve_model)
 
-__all__ = ["solve_p4", "build_p45_model", "P45Model", "exact_ratio", "P4_ATTEMPTS"]
+__all__ = ["solve_p4", "build_p45_model", "P45Model", "exact_ratio", "P4_ATTEMPTS",
+           "OBJECTIVE_SCALE"]
 
-#: Fallback chain of this block (see the module docstring): Clarabel with a duality-gap
-#: tolerance of 1e-6 (100 times below eps2 = 1e-4; every point is re-evaluated exactly),
-#: then robust Clarabel (no SCS, see the module docstring).
+#: Fallback chain of this block: Clarabel with a duality-gap tolerance of 1e-6 (100
+#: times below eps2 = 1e-4; every point is re-evaluated exactly), then robust Clarabel.
+#: Near a Dinkelbach fixed point ``psi - lambda omega`` tends to 0, so Clarabel's gap
+#: tests (1e-8) become an absolute test, which it rarely met on this model (it stopped
+#: ``AlmostSolved``, gap about 5e-7), and the library's chain then spent 30 to 50 s a
+#: round in robust Clarabel and SCS.  SCS is left out: where it was reached (seed 3,
+#: MSEE-MI) it took about 7 s for a round whose answer the acceptance rule rejected.
 P4_ATTEMPTS = (("clarabel-gap1e-6", cp.CLARABEL, {**_solver.CLARABEL_BASE,
                                                    "tol_gap_abs": 1e-6, "tol_gap_rel": 1e-6}),
                _solver.ATTEMPTS[1])
 
-
-def _solve(prob: cp.Problem):
-    """``_solver.solve_problem`` (module attribute, so tests can monkeypatch it) with P4_ATTEMPTS."""
-    try:
-        return _solver.solve_problem(prob, attempts=P4_ATTEMPTS)
-    except TypeError:  # an injected replacement that takes only ``prob``
-        return _solver.solve_problem(prob)
+#: Factor on the objective ``psi - lambda omega`` handed to the solver (the optimum is
+#: the same point; only the objective's scale changes).  Near a Dinkelbach fixed point
+#: the objective is about 1e-3 while the constraints carry numbers of 1 to 1e3, and
+#: Clarabel then stopped at points below the optimum.  Measured on the final design of
+#: MSEE-FPow on seed 4 (N = 100, K = 5), trust radius 1 mm: unscaled, 131 iterations
+#: and ``optimal_inaccurate`` at ``psi - lambda omega = -1.5e-3`` (although the
+#: expansion point itself is feasible with value 0); scaled by 10 to 1000, 37 to 42
+#: iterations, ``optimal``, +1.4e-5.  The acceptance rule rejected those answers, so
+#: they never entered a design, but they cost solves and stopped visits early.  The
+#: other blocks keep their objectives unscaled: scaling (P1.2), (P2) and (P3.1) by 100
+#: as well made (P1.2)'s solves more accurate but lowered the final MSEE of MSEE-Seq on
+#: all five drops tried (paper drop, seeds 0, 2, 5, 6: 47.43 against 48.10 Mbit/J on
+#: the paper drop), so it was left out.
+OBJECTIVE_SCALE = 100.0
 
 _PB_FLOOR = 1e-12  # W; k3 = p_b must be > 0 inside f42/f44 (log of k3)
 _KAPPA = 1e3       # m^2; r, s, w are carried in units of kappa * N0 / beta0 (values 0.1 to 5)
 
 
 # ---------------------------------------------------------------- helpers
-def exact_ratio(design: Design, params: Params, ue: np.ndarray) -> tuple[float, float, float]:
+def exact_ratio(design: Design, params: Params, ue: np.ndarray,
+                metrics=None) -> tuple[float, float, float]:
     """Exact (min_k ASR_k, mean P_f / P_lim, ratio) in the paper's normalisation.
+
+    ``metrics``, the design's :class:`~thzuur_lib.metrics.Metrics` if already
+    evaluated, saves a second evaluation.
 
     Returns
     -------
@@ -126,26 +144,9 @@ def exact_ratio(design: Design, params: Params, ue: np.ndarray) -> tuple[float, 
     pf_norm : float, mean flight power divided by P_lim (dimensionless)
     ratio : float, ``masr / pf_norm`` (bps/Hz); ``B ratio / P_lim / 1e6`` is the MSEE in Mbit/J.
     """
-    m = evaluate(design, params, ue)
+    m = evaluate(design, params, ue) if metrics is None else metrics
     pf = m.afpc / params.P_lim
     return m.masr, pf, m.masr / pf
-
-
-def _affine_coeffs(fn, nvar: int):
-    """Coefficients of an elementwise affine function ``fn(x1, .., xn)`` (numpy).
-
-    Returns ``(const, [slope_1, .., slope_n])`` from evaluations at the origin
-    and at the unit points; used to feed the library's tangent bounds into
-    ``cp.Parameter`` objects without re-implementing them.
-    """
-    zero = [0.0] * nvar
-    const = np.asarray(fn(*zero), dtype=float)
-    slopes = []
-    for i in range(nvar):
-        e = list(zero)
-        e[i] = 1.0
-        slopes.append(np.asarray(fn(*e), dtype=float) - const)
-    return const, slopes
 
 
 @dataclass
@@ -155,16 +156,18 @@ class P45Model:
     Attributes
     ----------
     problem : cvxpy.Problem
-    var : dict of cvxpy.Variable (``psi, omega, mu, q, v, s, r, w, u`` and the
+    variables : dict of cvxpy.Variable (``psi, omega, mu, q, v, s, r, w, u`` and the
         exponential-cone slacks ``xr, tr, Sr, xw, tw, Sw``) and the expression
         ``rate`` (the left side of (48c), one entry per user, bps/Hz)
-    par : dict of cvxpy.Parameter (expansion-point coefficients, ``lam``, ``q0``, ``delta``)
+    par : dict of cvxpy.Parameter (expansion-point coefficients, ``lam``, ``q0``, ``delta``),
+        or of arrays when the model is rebuilt with constants (then also ``pair_on``,
+        1 for the pairs with a positive secrecy rate at the point, 0 otherwise)
     pairs : (M, 2) int array of scheduled ``(n, k)``
     objective : ``"msee"`` or ``"masr"``
     """
 
     problem: cp.Problem | None
-    var: dict
+    variables: dict
     par: dict
     pairs: np.ndarray
     objective: str
@@ -189,15 +192,15 @@ class P45Model:
         c0, a_f, H, ka = c["c0"], params.a_f, params.H, _KAPPA
         d_ku = distance_uav_users(q0, ue, H)[nn, kk]            # (M,) m
         d_bu = distance_uav_bs(q0, params.q_b, H)                # (N,) m
-        r0 = d_ku ** 2 * np.exp(a_f * d_ku) / ka                  # r = 1 / (kappa c0 g_ku)
-        w0 = d_bu ** 2 * np.exp(a_f * d_bu) / ka
+        r0 = inverse_path_loss(d_ku, a_f) / ka                  # r = 1 / (kappa c0 g_ku)
+        w0 = inverse_path_loss(d_bu, a_f) / ka
         u0 = d_ku
         mu0 = _b.induced_mu(np.linalg.norm(v0, axis=1), params.nu0)
         w0p = w0[nn]
         # (48c), first term: f41 with y = w + (kappa c0/pk) r w, r w bounded by AM-GM
         k0s, k1s, pk = c["k0s"], c["k1s"], c["pk"]
         y0 = w0p + ka * c0 * r0 * w0p / pk
-        cst, (sx, sy) = _affine_coeffs(lambda x, y: _b.f41_lb(x, y, r0, y0, k0s, k1s), 2)
+        cst, (sx, sy) = affine_coefficients(lambda x, y: _b.f41_lb(x, y, r0, y0, k0s, k1s), 2)
         theta = w0p / r0
         self._set("f41_c", cst)
         self._set("f41_r", sx)
@@ -207,11 +210,11 @@ class P45Model:
         self._set("f41_rr", np.sqrt(np.maximum(-sy * ka * c0 / (2.0 * pk) * theta, 0.0)))
         self._set("f41_ww", np.sqrt(np.maximum(-sy * ka * c0 / (2.0 * pk) / theta, 0.0)))
         # (48c), third term: f44_lb(w; w0, k3)
-        cst, (sw,) = _affine_coeffs(lambda x: _b.f44_lb(x, w0p, c["k3s"]), 1)
+        cst, (sw,) = affine_coefficients(lambda x: _b.f44_lb(x, w0p, c["k3s"]), 1)
         self._set("f44_c", cst)
         self._set("f44_w", sw)
         # (48d): s <= f43_lb(u; u0, a_f) / kappa (s in units of kappa c0)
-        cst, (su,) = _affine_coeffs(lambda x: _b.f43_lb(x, u0, a_f), 1)
+        cst, (su,) = affine_coefficients(lambda x: _b.f43_lb(x, u0, a_f), 1)
         self._set("f43_c", cst / ka)
         self._set("f43_u", su / ka)
         # last constraint of (P4.5): u^2 <= dist_sq_lin(q; q0, q_k, H)
@@ -236,15 +239,13 @@ class P45Model:
         self._set("lam", max(float(lam), 0.0))
         self._set("q0", np.asarray(q0, dtype=float))
         self._set("delta", float(delta))
-        if not self.dpp:  # rebuild with constants: 0.2 s instead of an 11 s DPP compile
-            self.problem = self.assemble(self.par)
+        if not self.dpp:
+            # (.)^+ of Eq. (19), departure 3 of the module docstring: weight 0 for the
+            # pairs whose secrecy rate is not positive at the point (the DPP model
+            # keeps every pair)
+            self.par["pair_on"] = (c["secrecy"](q0) > 0).astype(float)
+            self.problem = self.assemble(self.par)   # rebuild with constants: 0.2 s
         return {"r": r0, "w": w0, "u": u0, "mu": mu0, "s": r0.copy()}
-
-
-def _pairs(design: Design) -> np.ndarray:
-    pu = design.pu[:, None] + np.zeros_like(design.pk)
-    mask = (design.zeta > 0) & (design.pk > 0) & (pu > 0)
-    return np.argwhere(mask)
 
 
 def build_p45_model(design: Design, params: Params, ue: np.ndarray,
@@ -276,14 +277,14 @@ def build_p45_model(design: Design, params: Params, ue: np.ndarray,
         ``kappa = 1e3`` m^2 (so ``r = d^2 exp(a_f d) / kappa`` at equality),
         ``u`` and ``xr, xw`` in m, ``omega`` is ``mean P_f^ub / P_lim``.
     """
-    if objective not in ("msee", "masr"):
-        raise ValueError(f"objective must be 'msee' or 'masr', got {objective!r}")
+    check_objective(objective)
     p = params
-    N, K = design.N, design.K
+    N = design.N
     ue = np.asarray(ue, dtype=float)
-    pairs = _pairs(design)
-    M = len(pairs)
-    nn, kk = (pairs[:, 0], pairs[:, 1]) if M else (np.zeros(0, int), np.zeros(0, int))
+    sched = scheduled_pairs(design, relay=True)
+    M = sched.M
+    nn, kk = sched.n, sched.k
+    pairs = np.column_stack([nn, kk])
     c0 = p.N0 / p.beta0
     pk = design.pk[nn, kk]
     pu = design.pu[nn]
@@ -300,11 +301,9 @@ def build_p45_model(design: Design, params: Params, ue: np.ndarray,
     # take anywhere in the flying region C14.  They cut nothing from (P4) (r = g(q)
     # always fits) but remove the unbounded directions that made the interior
     # point iterates drift when a user's rate constraint is slack.
-    def _g(dist):
-        return dist ** 2 * np.exp(p.a_f * dist)
     dmax_k = np.sqrt((np.linalg.norm(ue - qb[None, :], axis=1) + p.R2) ** 2 + p.H ** 2)
-    r_max = 1.01 * _g(dmax_k[kk]) / ka if M else np.zeros(0)
-    w_max = 1.01 * _g(math.sqrt(p.R2 ** 2 + p.H ** 2)) / ka
+    r_max = 1.01 * inverse_path_loss(dmax_k[kk], p.a_f) / ka if M else np.zeros(0)
+    w_max = 1.01 * float(inverse_path_loss(math.sqrt(p.R2 ** 2 + p.H ** 2), p.a_f)) / ka
     sq = math.sqrt(ka)
 
     q = cp.Variable((N, 2), name="q")
@@ -338,8 +337,7 @@ def build_p45_model(design: Design, params: Params, ue: np.ndarray,
     b = 0.5 * p.a_f
     Sel = np.zeros((M, N))
     Sel[np.arange(M), nn] = 1.0
-    A = np.zeros((K, M))
-    A[kk, np.arange(M)] = design.zeta[nn, kk] / (2.0 * N * math.log(2.0))
+    A = sched.A.toarray()                  # (K, M): zeta_k[n] / (2 N ln 2) per pair
     qk = ue[kk]
 
     def assemble(par: dict) -> cp.Problem:
@@ -377,7 +375,9 @@ def build_p45_model(design: Design, params: Params, ue: np.ndarray,
                       - cp.square(cp.multiply(par["f41_ww"], wp)))
             term42 = _b.f42_cvx(s, wp, k2s, k3s)
             term44 = par["f44_c"] + cp.multiply(par["f44_w"], wp)
-            rate = A @ (term41 - term42 + term44)                           # (K,) bps/Hz
+            on = par.get("pair_on")
+            A_on = A if on is None else A * on[None, :]
+            rate = A_on @ (term41 - term42 + term44)                        # (K,) bps/Hz
             var["rate"] = rate
             cons += [
                 rate >= psi,                                                # (48c)
@@ -390,13 +390,23 @@ def build_p45_model(design: Design, params: Params, ue: np.ndarray,
                 cp.square(Sr) <= r,
                 r <= r_max,                                                 # valid box
             ]
-            if np.any(A.sum(axis=1) == 0):  # a user with no scheduled slot has ASR 0
+            if np.any(A_on.sum(axis=1) == 0):  # a user with no (positive) slot has ASR 0
                 cons.append(psi <= 0)
         else:
             cons.append(psi <= 0)
-        return cp.Problem(cp.Maximize(psi - par["lam"] * omega), cons)
+        return cp.Problem(cp.Maximize(OBJECTIVE_SCALE * (psi - par["lam"] * omega)), cons)
 
-    consts = {"c0": c0, "pk": pk, "pu": pu, "k0s": k0s, "k1s": k1s, "k2s": k2s, "k3s": k3s}
+    zeta_nk, pk_nk, pb_n, pu_n = design.zeta, design.pk, design.pb, design.pu
+
+    def secrecy(q0):
+        """Per-pair ``rate_bs - rate_relay`` (bps/Hz, before (.)^+) at the trajectory ``q0``."""
+        g_ku, g_bu = normalised_gain_users(q0, ue, p), normalised_gain_bs(q0, p)
+        x = (rate_bs(zeta_nk, pk_nk, pu_n, pb_n, g_ku, g_bu)
+             - rate_relay(zeta_nk, pk_nk, pb_n, g_ku, g_bu))
+        return x[nn, kk]
+
+    consts = {"c0": c0, "pk": pk, "pu": pu, "k0s": k0s, "k1s": k1s, "k2s": k2s, "k3s": k3s,
+              "secrecy": secrecy}
     model = P45Model(None, var, par, pairs, objective, consts, dpp=dpp, assemble=assemble)
     if dpp:
         model.problem = assemble(par)
@@ -432,7 +442,7 @@ def _project(design: Design, q: np.ndarray, v: np.ndarray, params: Params,
 def solve_p4(design: Design, params: Params, ue: np.ndarray, objective: str = "msee",
              max_rounds: int = 15, eps2: float | None = None, delta0: float = 5.0,
              delta_min: float = 0.05, tol: float = 1e-4, stall_tol: float | None = 2e-3,
-             **options) -> BlockProposal:
+             resume: bool = True) -> BlockProposal:
     """Block (P4): Dinkelbach's method (Algorithm 1) on (P4.5), with a trust region.
 
     Parameters
@@ -476,10 +486,10 @@ def solve_p4(design: Design, params: Params, ue: np.ndarray, objective: str = "m
     p = params
     masr0, pf0, lam0 = exact_ratio(design, p, ue)
     msee0 = evaluate(design, p, ue).msee
-    info = {"rounds": 0, "lambda": [], "F": [], "msee": [msee0], "masr": [masr0],
-            "delta": [], "accepted": [], "solver_status": [], "solver_attempts": [],
-            "round_solver_s": [], "round_wall_s": [], "model_psi": [], "model_omega": [],
-            "pairs": 0, "converged": False, "stop": "", "build_s": 0.0}
+    info = new_info(msee0 if objective == "msee" else masr0,
+                    **{"lambda": [], "F": [], "msee": [msee0], "masr": [masr0], "delta": [],
+                       "accepted": [], "round_solver_s": [], "round_wall_s": [],
+                       "model_psi": [], "model_omega": [], "pairs": 0, "converged": False})
     best, best_val = design, (lam0 if objective == "msee" else masr0)
     lam = lam0 if objective == "msee" else 0.0
     status, solver_s, model_value = "not solved", 0.0, None
@@ -492,23 +502,25 @@ def solve_p4(design: Design, params: Params, ue: np.ndarray, objective: str = "m
         return BlockProposal(design, f"model error: {type(exc).__name__}: {exc}",
                              time.perf_counter() - t_start, 0.0, None, info)
     delta = float(delta0)
+    resumed = design.meta.get("p4_delta_end") if resume else None
+    if resumed is not None and resumed > 0:
+        delta = min(float(delta0), 2.0 * float(resumed))
+    info["delta_start"] = delta
     cur = design
     failures = 0
     for m in range(max_rounds):
         tr = time.perf_counter()
         model.set_point(cur.q, cur.v, lam, delta, p, ue)
         try:
-            sol = _solve(model.problem)
+            sol = solve_model(model.problem, P4_ATTEMPTS)
         except Exception as exc:  # cvxpy errors: stop, keep the best so far
             status = f"error: {type(exc).__name__}: {str(exc)[:120]}"
-            info["solver_status"].append(status)
+            info["statuses"].append(status)
             info["stop"] = "solver exception"
             break
         status = sol.status
         solver_s += sol.solver_s
-        info["rounds"] += 1
-        info["solver_status"].append(sol.status)
-        info["solver_attempts"].append(sol.attempt)
+        record_solve(info, sol)
         info["round_solver_s"].append(sol.solver_s)
         info["lambda"].append(lam)
         info["delta"].append(delta)
@@ -517,6 +529,7 @@ def solve_p4(design: Design, params: Params, ue: np.ndarray, objective: str = "m
             # (a shorter step is better conditioned) and try again, twice at most
             info["accepted"].append(False)
             info["F"].append(None)
+            info["exact_trace"].append(None)
             info["round_wall_s"].append(time.perf_counter() - tr)
             failures += 1
             delta *= 0.5
@@ -525,15 +538,19 @@ def solve_p4(design: Design, params: Params, ue: np.ndarray, objective: str = "m
                 break
             continue
         failures = 0
-        psi = float(model.var["psi"].value)
-        om = float(model.var["omega"].value)
+        psi = float(model.variables["psi"].value)
+        om = float(model.variables["omega"].value)
         info["model_psi"].append(psi)
         info["model_omega"].append(om)
-        cand = _project(cur, model.var["q"].value, model.var["v"].value, p, objective)
+        cand = _project(cur, model.variables["q"].value, model.variables["v"].value, p,
+                        objective)
         if cand is None:
             F, ok = None, False
+            info["exact_trace"].append(None)
         else:
-            masr_n, pf_n, ratio_n = exact_ratio(cand, p, ue)
+            m_c = evaluate(cand, p, ue)
+            masr_n, pf_n, ratio_n = exact_ratio(cand, p, ue, m_c)
+            info["exact_trace"].append(m_c.msee if objective == "msee" else masr_n)
             F = masr_n - lam * pf_n if objective == "msee" else masr_n - info["masr"][-1]
             val_n = ratio_n if objective == "msee" else masr_n
             ok = val_n >= best_val
@@ -542,12 +559,16 @@ def solve_p4(design: Design, params: Params, ue: np.ndarray, objective: str = "m
         info["round_wall_s"].append(time.perf_counter() - tr)
         if ok:
             prev = best_val
+            step = float(np.max(np.linalg.norm(cand.q - cur.q, axis=1)))
             cur, best, best_val = cand, cand, val_n
-            info["msee"].append(evaluate(cand, p, ue).msee)
+            if resume and step >= 0.9 * delta:      # the radius was binding: widen it again
+                delta = min(float(delta0), 2.0 * delta)
+            info["best_iter"] = info["iterations"]
+            info["msee"].append(m_c.msee)
             info["masr"].append(masr_n)
             if objective == "msee":
                 lam = ratio_n
-                model_value = p.B_hz * psi / (om * p.P_lim) / 1e6 if om > 0 else None
+                model_value = report_value(psi, om * p.P_lim, p, objective) if om > 0 else None
                 if abs(F) <= eps2:
                     info["converged"], info["stop"] = True, f"|F| <= eps2 = {eps2:g}"
                     break
@@ -568,4 +589,6 @@ def solve_p4(design: Design, params: Params, ue: np.ndarray, objective: str = "m
         info["stop"] = info["stop"] or f"max_rounds = {max_rounds}"
     if best is design:
         status = f"{status}; no improvement, input design returned"
+    elif resume:
+        best = best.with_(meta={**best.meta, "p4_delta_end": float(delta)})
     return BlockProposal(best, status, time.perf_counter() - t_start, solver_s, model_value, info)

@@ -34,17 +34,17 @@ from typing import Callable
 
 import numpy as np
 
-from . import bounds as _bounds
-from .channel import normalised_gain_bs, normalised_gain_users
-from .geometry import random_drop
-from .initial import initial_design
-from .metrics import see as _see
-from .params import Params
-from .power import blade_profile_power, flight_power, induced_power, parasite_power
-from .rates import rate_bs, rate_relay, secrecy_rate
+from .. import bounds as _bounds
+from ..channel import normalised_gain_bs, normalised_gain_users
+from ..geometry import random_drop
+from ..initial import initial_design
+from ..metrics import see as _see
+from ..params import Params
+from ..power import blade_profile_power, flight_power, induced_power, parasite_power
+from ..rates import rate_bs, rate_relay, secrecy_rate
 
 __all__ = ["CheckResult", "check_flight_power", "check_secrecy_rate", "check_sca_step",
-           "check_see", "diagnose", "student_config"]
+           "check_see", "diagnose"]
 
 _RTOL = 1e-6
 
@@ -493,52 +493,3 @@ def check_see(student_fn: Callable, n_cases: int = 4, seed: int = 3,
             return _fail(f"SEE is wrong: {why}", case, verbose)
     return _pass(f"SEE matches Eq. (20) (B ASR_k / mean P_f / 1e6, Mbit/J) on {n_cases} random "
                  "designs", verbose)
-
-
-# ---------------------------------------------------------- student edition
-_STUDENT_HEADER = """\
-# Student edition: _config.yml without the exercises' solutions.  GENERATED from
-# _config.yml by `python -m thzuur_lib.exercises --student-config`; do not edit.
-# Build:  jupyter-book build . --config _config_student.yml --path-output _build_student
-"""
-
-
-def student_config(book_config: str) -> str:
-    """The text of ``_config_student.yml`` from the text of ``_config.yml``.
-
-    Three changes, each marked ``# student``: the title gets "(student
-    edition)", the execution cache is the main build's
-    (``_build/.jupyter_cache``, so nothing is executed twice), and
-    sphinx-exercise's ``hide_solutions: true`` drops every solution.
-    """
-    import re
-
-    s = book_config
-    s, n1 = re.subn(r'^title:\s*"?(.*?)"?\s*$', lambda m: f'title: "{m.group(1)} (student edition)"  # student',
-                    s, count=1, flags=re.M)
-    s, n2 = re.subn(r"^(  execute_notebooks: .*)$",
-                    r"\1\n  cache: _build/.jupyter_cache  # student: reuse the main build's executions",
-                    s, count=1, flags=re.M)
-    s, n3 = re.subn(r"^(  config:)$", r"\1\n    hide_solutions: true  # student: no solutions",
-                    s, count=1, flags=re.M)
-    if (n1, n2, n3) != (1, 1, 1):
-        raise ValueError("_config.yml lacks a title, execute.execute_notebooks or sphinx.config")
-    return _STUDENT_HEADER + s
-
-
-def _main(argv=None) -> int:
-    import argparse
-    from pathlib import Path
-
-    ap = argparse.ArgumentParser(prog="python -m thzuur_lib.exercises")
-    ap.add_argument("--student-config", action="store_true",
-                    help="write _config_student.yml from _config.yml (in the current directory)")
-    args = ap.parse_args(argv)
-    if args.student_config:
-        Path("_config_student.yml").write_text(student_config(Path("_config.yml").read_text()))
-        print("wrote _config_student.yml")
-    return 0
-
-
-if __name__ == "__main__":
-    raise SystemExit(_main())

@@ -1,5 +1,9 @@
 """Command line: ``python -m thzuur_lib {params,run,reproduce,stress} ...``.
 
+``params`` and ``run`` are here; ``reproduce`` and ``stress``, which drive
+the experiments of :mod:`thzuur_lib.reproduce`, are in
+:mod:`thzuur_lib.cli.experiments`.
+
 Bad input exits with status 2 and a one-line message on stderr, before any
 computation: output paths are checked first (:func:`check_output_file`,
 :func:`check_output_dir`).  Warnings about accepted input (users outside
@@ -17,11 +21,12 @@ from pathlib import Path
 
 import numpy as np
 
-from . import schemes as _schemes
-from .geometry import load_ue_file, user_positions
-from .params import Params
+from .. import schemes as _schemes
+from ..geometry import load_ue_file, parse_drop, user_positions
+from ..params import Params
 
-__all__ = ["main", "build_parser", "check_output_file", "check_output_dir"]
+__all__ = ["main", "build_parser", "check_output_file", "check_output_dir",
+           "add_reproduce_parser", "cmd_reproduce", "add_stress_parser", "cmd_stress"]
 
 PROG = "python -m thzuur_lib"
 
@@ -108,16 +113,14 @@ def build_parser() -> argparse.ArgumentParser:
     pr.add_argument("--scheme", required=True,
                     help="scheme name: " + ", ".join(_schemes.scheme_names()) + " (or 'all')")
     g = pr.add_mutually_exclusive_group()
-    g.add_argument("--drop", default=None, help="named drop of users (only 'paper')")
+    g.add_argument("--drop", default=None, help="drop of users: 'paper' (default) or a seed")
     g.add_argument("--seed", type=int, default=None, help="seed of a random drop (integer >= 0)")
     g.add_argument("--ue-file", default=None, help='JSON {"ue": [[x, y], ...]} in metres')
     pr.add_argument("--set", action="append", metavar="NAME=VALUE", help="change a parameter")
     pr.add_argument("--json", dest="json_out", default=None, metavar="OUT", help="write results to OUT")
     pr.add_argument("--no-progress", action="store_true", help="no progress bar")
 
-    from .reproduce import add_reproduce_parser
     add_reproduce_parser(sub)
-    from .stress import add_stress_parser
     add_stress_parser(sub)
     return p
 
@@ -150,10 +153,9 @@ def _users_for_run(args, params: Params):
     With ``--ue-file`` and no ``--set K=...``, K is the number of users in
     the file; with both, they must agree.
     """
-    if args.drop is not None and args.drop != "paper":
-        raise ValueError(f"unknown drop {args.drop!r}; the only named drop is 'paper'")
     if args.ue_file is None:
-        return params, user_positions(params, drop="paper", seed=args.seed)
+        drop = parse_drop(args.seed if args.seed is not None else args.drop)
+        return params, user_positions(params, drop=drop)
     coords = load_ue_file(args.ue_file)
     n = int(coords.shape[0])
     if "K" in _parse_sets(args.set):
@@ -204,10 +206,8 @@ def main(argv=None) -> int:
             if args.command == "params":
                 return _cmd_params(args)
             if args.command == "reproduce":
-                from .reproduce import cmd_reproduce
                 return cmd_reproduce(args)
             if args.command == "stress":
-                from .stress import cmd_stress
                 return cmd_stress(args)
             return _cmd_run(args)
         except ValueError as exc:  # includes NoCyclicPathError
@@ -219,3 +219,7 @@ def main(argv=None) -> int:
                     if args.command == "reproduce" else "")
             print(f"{parser.prog}: interrupted{kept}", file=sys.stderr)
             return 130
+
+
+from .experiments import (add_reproduce_parser, add_stress_parser, cmd_reproduce,  # noqa: E402
+                          cmd_stress)

@@ -1,8 +1,7 @@
 """Stress test: every scheme on many random settings, with a verdict per run.
 
-``python -m thzuur_lib stress --draws N --seed S [--schemes LIST] [--jobs J]
-[--json OUT] [--only I,J]`` draws ``N`` settings, runs every scheme asked
-for on each, and prints a summary table.
+``python -m thzuur_lib stress`` (:mod:`thzuur_lib.cli.experiments`) draws
+settings, runs every scheme asked for on each, and prints a summary table.
 
 A *setting* (:func:`draw_setting`) is drawn from
 ``numpy.random.default_rng([S, i])`` for draw ``i``, so draw ``i`` is the
@@ -26,13 +25,10 @@ passes C1 to C14 (:func:`thzuur_lib.check_constraints`; MASR-Seq is exempt
 from C9, the flight-power limit it ignores by design), whether the objective
 history ever falls (``RunResult.msee_history`` for the MSEE schemes, the
 records' ``masr`` for MASR-Seq), an exception that escaped, the solver
-fallbacks the blocks used (from the records' steps: the attempts after the first of
-:data:`thzuur_lib.solver.ATTEMPTS`), block exceptions, warnings, and the wall time.  A setting
-for which no initial cyclic path exists (possible with the physical C13
-reading and a short mission) ends with :class:`~thzuur_lib.initial.NoCyclicPathError`;
-that is recorded with its message and counted apart, not as a crash.
-
-The exit status is 0 when no run is infeasible, crashed or fell, else 1.
+fallbacks the blocks used (the attempts after the first of
+:data:`thzuur_lib.solver.ATTEMPTS`), block exceptions, warnings, and the wall
+time.  A setting with no initial cyclic path (physical C13, short mission)
+ends with :class:`~thzuur_lib.initial.NoCyclicPathError`, counted apart.
 """
 from __future__ import annotations
 
@@ -45,10 +41,10 @@ from typing import Sequence
 
 import numpy as np
 
-from .params import C3_MODES, C13_MODES, Params
+from ..params import C3_MODES, C13_MODES, Params
 
 __all__ = ["DEFAULT_SCHEMES", "draw_setting", "setting_params", "setting_users", "run_one",
-           "stress", "summarise", "format_summary", "add_stress_parser", "cmd_stress"]
+           "stress", "summarise", "format_summary"]
 
 DEFAULT_SCHEMES = ("msee-mi", "msee-seq", "msee-ftrj", "msee-fpow", "masr-seq")
 DT_CHOICES = (0.2, 0.25, 0.4, 0.5)
@@ -117,13 +113,11 @@ def setting_params(setting: dict) -> Params:
 
 def setting_users(setting: dict, params: Params) -> np.ndarray:
     """The users ``(K, 2)`` (m) of a setting."""
-    from .geometry import user_positions
+    from ..geometry import user_positions
     u = setting["users"]
-    if u["kind"] == "paper":
-        return user_positions(params, drop="paper")
-    if u["kind"] == "seed":
-        return user_positions(params, seed=int(u["seed"]))
-    return user_positions(params, coords=u["coords"])
+    if u["kind"] == "coords":
+        return user_positions(params, coords=u["coords"])
+    return user_positions(params, drop=int(u["seed"]) if u["kind"] == "seed" else "paper")
 
 
 def setting_command(setting: dict, scheme: str) -> str:
@@ -156,7 +150,7 @@ def _solver_usage(records: list) -> dict:
                 exceptions.append(f"{step.get('block')}: {step.get('reason', '')}"[:200])
             for a in _attempt_names(step.get("info") or {}):
                 attempts[a] += 1
-    from .solver import ATTEMPTS
+    from ..solver import ATTEMPTS
     rescue = {name for name, _, _ in ATTEMPTS[1:]}  # the chain's fallbacks (robust Clarabel, SCS)
     fallbacks = {a: n for a, n in attempts.items() if a in rescue}
     return {"attempts": dict(attempts), "fallbacks": fallbacks, "statuses": dict(statuses),
@@ -176,11 +170,11 @@ def _falls(values: Sequence[float]) -> tuple[int, float]:
 
 def run_one(setting: dict, scheme: str) -> dict:
     """Run ``scheme`` on ``setting``; a record of what happened (never raises)."""
-    from .constraints import check_constraints
-    from .initial import NoCyclicPathError, initial_design
-    from .schemes import InfeasibleStartError
-    from .metrics import evaluate
-    from .schemes import run_scheme
+    from ..constraints import check_constraints
+    from ..initial import NoCyclicPathError, initial_design
+    from ..schemes import InfeasibleStartError
+    from ..metrics import evaluate
+    from ..schemes import run_scheme
 
     ch = setting["changes"]
     rec = {"draw": setting["index"], "scheme": scheme, "K": ch["K"], "T": ch["T"], "dt": ch["dt"],
@@ -280,7 +274,7 @@ def stress(draws: int, seed: int = 0, schemes: Sequence[str] = DEFAULT_SCHEMES, 
         Run only these draw indices (to reproduce one finding).
     """
     from tqdm.auto import tqdm
-    from .schemes import SCHEMES
+    from ..schemes import SCHEMES
     if isinstance(draws, bool) or not isinstance(draws, (int, np.integer)) or draws < 1:
         raise ValueError(f"--draws must be an integer >= 1, got {draws!r}")
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
@@ -404,48 +398,3 @@ def format_summary(result: dict, problems: int = 20) -> str:
         f"{tot['crashes']} crashes / {tot['falls']} falls; {tot['no_initial_path']} without an "
         f"initial path; wall {result['wall_s']:.1f} s")
     return "\n".join(lines)
-
-
-# ------------------------------------------------------------- command line
-def add_stress_parser(subparsers):
-    """Add ``stress`` to the command line's subparsers; returns the parser."""
-    ps = subparsers.add_parser(
-        "stress", help="run schemes on many random settings; count infeasible designs, "
-                       "crashes and objective falls")
-    ps.add_argument("--draws", type=int, required=True, metavar="N", help="number of settings")
-    ps.add_argument("--seed", type=int, default=0, metavar="S", help="stream of settings (default 0)")
-    ps.add_argument("--schemes", default=",".join(DEFAULT_SCHEMES), metavar="LIST",
-                    help="comma-separated schemes (default: the five optimisers)")
-    ps.add_argument("--jobs", type=int, default=1, metavar="J",
-                    help="parallel processes (-1 = all cores; default 1)")
-    ps.add_argument("--json", dest="json_out", default=None, metavar="OUT",
-                    help="write every setting and run record to OUT")
-    ps.add_argument("--only", default=None, metavar="LIST",
-                    help="comma-separated draw indices to run (reproduce a finding)")
-    ps.add_argument("--no-progress", action="store_true", help="no progress bar")
-    return ps
-
-
-def cmd_stress(args) -> int:
-    """Run :func:`stress` from parsed arguments; print the table; 0 if nothing went wrong."""
-    import json
-    from .cli import check_output_file
-    if args.json_out is not None:
-        check_output_file(args.json_out, "--json")
-    schemes = [s.strip() for s in str(args.schemes).split(",") if s.strip()]
-    only = None
-    if args.only is not None:
-        try:
-            only = [int(x) for x in args.only.split(",") if x.strip()]
-        except ValueError:
-            raise ValueError(f"--only expects comma-separated draw indices, got {args.only!r}") from None
-    res = stress(args.draws, seed=args.seed, schemes=schemes, n_jobs=args.jobs,
-                 progress=not args.no_progress, only=only)
-    print(format_summary(res))
-    if args.json_out:
-        from .reproduce import _jsonable
-        with open(args.json_out, "w") as fh:
-            json.dump(_jsonable(res), fh, indent=1)
-        print(f"wrote {args.json_out}")
-    t = res["summary"]["total"]
-    return 0 if t["infeasible"] == t["crashes"] == t["falls"] == 0 else 1

@@ -12,9 +12,9 @@ from typing import Sequence
 
 import numpy as np
 
-from .constraints import FeasibilityReport
-from .metrics import Metrics
-from .params import Params
+from ..constraints import FeasibilityReport
+from ..metrics import Metrics
+from ..params import Params
 
 __all__ = ["plot_geometry", "plot_per_user", "constraint_table_html", "metrics_table_html"]
 

@@ -25,7 +25,7 @@ Playwright, and reports for each page:
 
 Command line::
 
-    python -m thzuur_lib.browsercheck _build/html [--chromium /usr/bin/chromium]
+    python tools/browsercheck.py _build/html [--chromium /usr/bin/chromium]
 
 exits 1 and lists the failures if any page fails.
 
@@ -520,7 +520,7 @@ def check_site(html_dir, chromium: str = "/usr/bin/chromium", timeout_s: float =
 
 
 def main(argv: list | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m thzuur_lib.browsercheck",
+    ap = argparse.ArgumentParser(prog="python tools/browsercheck.py",
                                  description="Open every page of a built site in headless "
                                              "Chromium: JS errors, math, images, internal links, "
                                              "widgets, requests outside the site.")

@@ -1,0 +1,127 @@
+"""One call for everything Section IV needs: runs, figures, CSVs, summary.
+
+:func:`reproduce` collects every run the figures need, removes duplicates
+(the default setup is shared by most figures), runs the missing ones
+(:func:`~thzuur_lib.reproduce.runner.run_many`), draws ``fig2.png`` ..
+``fig10.png`` (:mod:`~thzuur_lib.reproduce.figures`), writes one CSV of
+plotted data per figure (:func:`~thzuur_lib.reproduce.tables.figure_table`),
+``montecarlo.csv`` (seeded user drops) and ``summary.json`` (the numbers the
+paper quotes beside ours, and the verdicts of :mod:`~thzuur_lib.reproduce.claims`).
+"""
+from __future__ import annotations
+
+import dataclasses
+import json
+import time
+from pathlib import Path
+from typing import Sequence
+
+from .cache import jsonable, source_hash
+from .claims import evaluate_claims
+from .experiments import C3_READINGS, C3_SUM_FIGURES, FIGURES, figure_runs, get_mode
+from .figures import FIGURE_FUNCTIONS
+from .runner import run_many
+from .summary import montecarlo_table, summary_numbers
+from .tables import figure_table, write_csv
+
+__all__ = ["reproduce", "check_figures"]
+
+
+def check_figures(names) -> list:
+    """``names`` without repeats; ``ValueError`` for a name not in FIGURES or "montecarlo"."""
+    names = list(dict.fromkeys(names))
+    for n in names:
+        if n not in FIGURES and n != "montecarlo":
+            raise ValueError(f"unknown figure {n!r}; choose from {', '.join(FIGURES)}, montecarlo")
+    return names
+
+
+def reproduce(out_dir, mode: str | None = None, n_jobs: int = 1, backend: str = "loky",
+              scheduler=None, progress: bool = True, cache_dir=None,
+              figures: Sequence[str] | None = None,
+              readings: Sequence[str] = C3_READINGS) -> dict:
+    """Run (or read from the cache) everything Section IV needs and write the outputs.
+
+    Writes into ``out_dir``: ``figN.png`` and ``figN.csv`` for N = 2..10,
+    ``montecarlo.csv`` (and ``montecarlo_drops.csv``) and ``summary.json``.
+    Under the second reading of C3 (``"sum"`` in ``readings``) the figures of
+    :data:`C3_SUM_FIGURES` are also run and drawn as ``figN_sum.png`` /
+    ``figN_sum.csv``.  ``figures`` picks a subset (names of :data:`FIGURES`
+    and ``"montecarlo"``); the default setup's runs (those of Fig. 4) are
+    always made, because the summary quotes them.  The summary holds the
+    headline numbers under each reading (``c3_readings``) and the verdicts of
+    :data:`thzuur_lib.claims.CLAIMS` (``claims``).  Returns the summary dict
+    (also holding the list of files written).
+    """
+    t0 = time.perf_counter()
+    spec = get_mode(mode)
+    names = check_figures(list(FIGURES) + ["montecarlo"] if figures is None else figures)
+    with_mc = "montecarlo" in names
+    names = [n for n in names if n != "montecarlo"]
+    out = Path(out_dir)
+    if out.exists() and not out.is_dir():
+        raise ValueError(f"--out {out} exists and is not a directory")
+    out.mkdir(parents=True, exist_ok=True)
+    for c3 in readings:
+        if c3 not in C3_READINGS:
+            raise ValueError(f"unknown reading of C3 {c3!r}; choose from {', '.join(C3_READINGS)}")
+    readings = ["per-user", *[c for c in dict.fromkeys(readings) if c != "per-user"]]
+    wanted = {("per-user", n): figure_runs(n, spec.name) for n in names}
+    if with_mc:
+        wanted[("per-user", "montecarlo")] = figure_runs("montecarlo", spec.name)
+    for c3 in readings:  # the summary reads the default setup from fig4's runs
+        sum_names = names if c3 == "per-user" else [n for n in names if n in C3_SUM_FIGURES]
+        for n in dict.fromkeys([*sum_names, "fig4"]):
+            wanted.setdefault((c3, n), figure_runs(n, spec.name, c3_mode=c3))
+    jobs = list(dict.fromkeys(job for runs in wanted.values() for _, job in runs))
+    res = run_many(jobs, n_jobs=n_jobs, backend=backend, scheduler=scheduler,
+                   progress=progress, cache_dir=cache_dir)
+    by_job = dict(zip(jobs, res))
+    by_reading = {c3: {} for c3 in readings}
+    for (c3, n), runs in wanted.items():
+        by_reading[c3][n] = [(lab, by_job[job]) for lab, job in runs]
+    results = by_reading["per-user"]
+    hits = sum(bool(r.get("cache_hit")) for r in res)
+
+    files = []
+    for c3 in readings:  # pyplot-free Figures: Agg canvas, nothing shown, nothing to close
+        suffix = "" if c3 == "per-user" else f"_{c3}"
+        for n in names:
+            if n not in by_reading[c3]:
+                continue
+            stem = f"{n}{suffix}"
+            entries = by_reading[c3][n]
+            write_csv(out / f"{stem}.csv", *figure_table(n, entries), spec.name)
+            fig = FIGURE_FUNCTIONS[n](entries, mode=spec.name)
+            if suffix:
+                fig.text(0.005, 0.005, f"C3 read as {c3}", ha="left", va="bottom", fontsize=7,
+                         color="gray")
+            fig.savefig(out / f"{stem}.png", dpi=120, bbox_inches="tight",
+                        metadata={"Description": f"{FIGURES[n].title}; mode={spec.name}; "
+                                                 f"c3_mode={c3}"})
+            files += [f"{stem}.png", f"{stem}.csv"]
+    mc = None
+    if with_mc:
+        mc = montecarlo_table(results["montecarlo"], csv_path=out / "montecarlo.csv",
+                              mode=spec.name, drops_csv_path=out / "montecarlo_drops.csv")
+        files += ["montecarlo.csv", "montecarlo_drops.csv"]
+    from .. import __version__
+    summary = summary_numbers(results, spec.name)
+    summary["c3_readings"] = {c3: summary_numbers(by_reading[c3], spec.name) for c3 in readings}
+    for v in summary["c3_readings"].values():
+        v.pop("paper", None)
+    summary["claims"] = [c for c3 in readings for c in evaluate_claims(by_reading[c3], c3)]
+    summary["montecarlo"] = mc
+    summary["mode_spec"] = {k: (list(v) if isinstance(v, tuple) else v)
+                            for k, v in dataclasses.asdict(spec).items()}
+    summary["runs"] = {"distinct": len(jobs), "cache_hits": hits, "computed": len(jobs) - hits,
+                       "infeasible": sorted({f"{r['scheme']} drop={r.get('drop')}"
+                                             for r in res if not r["feasible"]})}
+    summary["library"] = {"version": __version__, "source_hash": source_hash()}
+    summary["backend"] = {"name": backend, "n_jobs": n_jobs,
+                          "scheduler": None if scheduler is None else str(scheduler)}
+    summary["wall_s"] = time.perf_counter() - t0
+    files.append("summary.json")
+    summary["files"] = files
+    (out / "summary.json").write_text(json.dumps(jsonable(summary), indent=1))
+    return summary
