@@ -22,6 +22,7 @@ parts:
       - file: book/algorithms
       - file: book/complexity
       - file: book/results
+      - file: book/results_local_optima
   - caption: Explore and practise
     chapters:
       - file: book/explore

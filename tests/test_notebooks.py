@@ -7,7 +7,7 @@ fresh kernel (as a reader who downloads it would), from book/ as the book
 build does.  Which chapters execute: all except the results chapter
 (book/results), which runs the five schemes over the figure sweeps (minutes
 even in its reduced mode) and is executed by the book build in CI anyway, and
-book/local_optima, which reads those runs; they are converted and validated
+book/results_local_optima, which reads those runs; they are converted and validated
 here like the others.  The others take 1 to 30 s
 each on the project's machine (about 3 min in all, measured 2026-12-14).
 
@@ -31,7 +31,7 @@ import repo_links  # noqa: E402
 
 NOT_EXECUTED = {"book/results": "runs the five schemes over the sweeps (minutes); the book build "
                                 "in CI executes it",
-                "book/local_optima": "reads the results chapter's runs (minutes from an empty "
+                "book/results_local_optima": "reads the results chapter's runs (minutes from an empty "
                                      "cache) and adds a dozen; the book build in CI executes it"}
 
 
