@@ -19,7 +19,8 @@ converged, but the loop's stopping test must not be fooled by a block that
 stopped early.  Both drivers therefore switch to :data:`TIGHT_OPTIONS` once a
 pass (or round) gains less than ``tight_below * eps1``, and they stop only
 after a tight pass (or round) gains less than ``eps1``.  ``tight_below=None``
-keeps the inexact blocks to the end.
+keeps the inexact blocks to the end.  Before that, the blocks run with
+:data:`LOOSE_OPTIONS` (the caller's ``block_options`` override both).
 """
 from __future__ import annotations
 
@@ -35,16 +36,29 @@ from .metrics import evaluate
 from .params import Params
 
 __all__ = ["run_sequential", "run_max_improvement", "iteration_record", "TIGHT_OPTIONS",
+           "LOOSE_OPTIONS",
            "check_block_options"]
 
 #: Block options of the *tight* phase (see the module docstring): (P1) waits four
 #: non-improving solves instead of three, (P4) stalls at a 0.02 % rise instead of 0.2 %.
 TIGHT_OPTIONS = {"p1": {"patience": 4}, "p4": {"stall_tol": 2e-4}}
 
+#: Block options of the *loose* phase: (P4) hands its objective to the solver unscaled
+#: (``objective_scale=1``; its own default, used in the tight phase and by a block run
+#: alone, is :data:`~thzuur_lib.subproblems.p4_trajectory.OBJECTIVE_SCALE`).  The
+#: scaled solve is accurate near a Dinkelbach fixed point, and it makes every (P4)
+#: visit cheaper; but with it from the first pass the joint schemes ended lower
+#: (MSEE-Seq on seeds 0, 6, 9: 47.26, 46.44, 46.45 Mbit/J against 48.58, 47.50, 47.22
+#: unscaled throughout; with the scale in the tight phase only: 48.60, 47.31, 46.71, in
+#: 85, 79 and 63 solves against 97, 91 and 120).  Block ascent on a non-convex problem
+#: ends at a point that depends on the route, and the looser early steps led to
+#: better end points on most drops tried.
+LOOSE_OPTIONS = {"p4": {"objective_scale": 1.0}}
 
-def _options(b: str, opts: dict, tight: bool, tight_options: dict) -> dict:
+
+def _options(b: str, opts: dict, tight: bool, tight_options: dict, loose_options: dict) -> dict:
     """A block's options: the tight phase's, overridden by the caller's own."""
-    return {**(tight_options.get(b, {}) if tight else {}), **opts.get(b, {})}
+    return {**(tight_options if tight else loose_options).get(b, {}), **opts.get(b, {})}
 
 
 def _blocks():
@@ -75,14 +89,16 @@ def check_block_options(blocks: Sequence[str], *option_sets: dict | None) -> Non
                                  f"{', '.join(takes)}")
 
 
-def _setup(design, params, ue, blocks, objective, eps1, block_options, tight_options):
+def _setup(design, params, ue, blocks, objective, eps1, block_options, tight_options,
+           loose_options):
     """What both drivers start from: eps1, the options, the start value and history."""
     eps1 = params.eps1 if eps1 is None else eps1
     opts = block_options or {}
     tight_opts = TIGHT_OPTIONS if tight_options is None else tight_options
-    check_block_options(blocks, opts, tight_opts)
+    loose_opts = LOOSE_OPTIONS if loose_options is None else loose_options
+    check_block_options(blocks, opts, tight_opts, loose_opts)
     cur = objective_value(design, params, ue, objective)
-    return eps1, opts, tight_opts, cur, [evaluate(design, params, ue).msee]
+    return eps1, opts, (tight_opts, loose_opts), cur, [evaluate(design, params, ue).msee]
 
 
 def iteration_record(it: int, block: str, design: Design, params: Params, ue, t0: float,
@@ -99,7 +115,8 @@ def _bar(progress: bool, total: int, desc: str):
 def run_sequential(design: Design, params: Params, ue: np.ndarray, blocks: Sequence[str],
                    objective: str = "msee", eps1: float | None = None, max_passes: int = 30,
                    progress: bool = False, desc: str = "seq", block_options: dict | None = None,
-                   tight_below: float | None = 10.0, tight_options: dict | None = None):
+                   tight_below: float | None = 10.0, tight_options: dict | None = None,
+                   loose_options: dict | None = None):
     """Algorithm 2 over ``blocks`` from ``design``.
 
     Returns
@@ -112,8 +129,8 @@ def run_sequential(design: Design, params: Params, ue: np.ndarray, blocks: Seque
         One per block step: block, verdict, solver status and times, MSEE,
         MASR, AFPC.
     """
-    eps1, opts, tight_opts, cur, history = _setup(design, params, ue, blocks, objective, eps1,
-                                                  block_options, tight_options)
+    eps1, opts, phase_opts, cur, history = _setup(design, params, ue, blocks, objective, eps1,
+                                                  block_options, tight_options, loose_options)
     fns = _blocks()
     tight = False
     t0 = time.perf_counter()
@@ -125,7 +142,7 @@ def run_sequential(design: Design, params: Params, ue: np.ndarray, blocks: Seque
             for b in blocks:
                 design, rec = apply_block(b, fns[b], design, params, ue, objective=objective,
                                           current_value=cur,
-                                          **_options(b, opts, tight, tight_opts))
+                                          **_options(b, opts, tight, *phase_opts))
                 rec["tight"] = tight
                 cur = rec["after"]
                 it += 1
@@ -154,14 +171,14 @@ def run_max_improvement(design: Design, params: Params, ue: np.ndarray, blocks: 
                         objective: str = "msee", eps1: float | None = None, max_iter: int = 40,
                         n_jobs: int = 1, progress: bool = False, desc: str = "mi",
                         block_options: dict | None = None, tight_below: float | None = 10.0,
-                        tight_options: dict | None = None):
+                        tight_options: dict | None = None, loose_options: dict | None = None):
     """Algorithm 3 over ``blocks`` from ``design``; ``n_jobs`` processes per round.
 
     Returns ``(design, history, records)`` as :func:`run_sequential`; each
     record's ``steps`` holds the outcome of every block of that round.
     """
-    eps1, opts, tight_opts, cur, history = _setup(design, params, ue, blocks, objective, eps1,
-                                                  block_options, tight_options)
+    eps1, opts, phase_opts, cur, history = _setup(design, params, ue, blocks, objective, eps1,
+                                                  block_options, tight_options, loose_options)
     tight = False
     t0 = time.perf_counter()
     records = []
@@ -174,11 +191,11 @@ def run_max_improvement(design: Design, params: Params, ue: np.ndarray, blocks: 
             if parallel is not None:
                 from joblib import delayed
                 outs = parallel(delayed(_solve_one)(b, design, params, ue, objective, cur,
-                                                    _options(b, opts, tight, tight_opts))
+                                                    _options(b, opts, tight, *phase_opts))
                                 for b in blocks)
             else:
                 outs = [_solve_one(b, design, params, ue, objective, cur,
-                                   _options(b, opts, tight, tight_opts)) for b in blocks]
+                                   _options(b, opts, tight, *phase_opts)) for b in blocks]
             steps = [rec for _, rec in outs]
             best = int(np.argmax([rec["after"] for rec in steps]))
             new_design, best_rec = outs[best]

@@ -192,12 +192,13 @@ def _bcd_scheme(name: str, blocks, mode: str, objective: str = "msee", defaults=
 
 
 # MSEE-FPow has one block, so nothing else moves between its visits: (P4) runs
-# Dinkelbach to |F| <= eps2 at every visit (no inexact step, no tight phase).  With the
+# Dinkelbach to |F| <= eps2 at every visit (no inexact step, no tight phase), with its
+# accurately scaled objective (no loose options).  With the
 # inexact (P4) the loop's stopping test stopped too early on some drops (seed 8: 96.5 %
 # of the exact-P4 MSEE).
 run_msee_fpow = _bcd_scheme("msee-fpow", ["p4"], "seq",
                             defaults={"block_options": {"p4": {"stall_tol": None}},
-                                      "tight_below": None})
+                                      "tight_below": None, "loose_options": {}})
 run_msee_ftrj = _bcd_scheme("msee-ftrj", ["p1", "p2", "p3"], "mi")
 run_msee_seq = _bcd_scheme("msee-seq", ["p1", "p2", "p3", "p4"], "seq")
 run_msee_mi = _bcd_scheme("msee-mi", ["p1", "p2", "p3", "p4"], "mi")

@@ -57,18 +57,14 @@ on a pessimistic model, and an inaccurate solve of a badly scaled
 exponential-cone model can land on a worse point.  The trust region keeps
 each step where the model is accurate and gives a rejection mechanism.
 
-Only the scheduled pairs ``(n, k)`` with ``zeta_k[n] > 0``, ``p_k[n] > 0`` and
-``p_u[n] > 0`` enter the rate constraint (others contribute exactly 0 to the
-ASR), so the slacks ``r, s, u`` have one entry per scheduled pair (``M <= N``
-for a binary schedule) rather than ``N K``.
-
-The model can be built DPP (``dpp=True``: expansion point, ``lambda`` and
-``Delta`` as ``cp.Parameter``), but on the default setup the DPP compile
-takes about 11 s against 0.2 s for a plain rebuild, so by default every round
-rebuilds the problem with constants.  Either way the affine bounds are
-evaluated through the :mod:`~thzuur_lib.bounds` functions at unit points to
-obtain their coefficients (see :func:`~thzuur_lib.subproblems.common.affine_coefficients`), so no formula is
-re-implemented here.
+Only the scheduled pairs (``zeta_k[n] > 0``, ``p_k[n] > 0``, ``p_u[n] > 0``)
+enter the rate, so the slacks ``r, s, u`` have one entry per pair.  The model
+can be built DPP (``dpp=True``), but on the default setup that compile takes
+about 11 s against 0.2 s for a plain rebuild, so by default every round
+rebuilds it with constants.  The affine bounds' coefficients are read off the
+:mod:`~thzuur_lib.bounds` functions
+(:func:`~thzuur_lib.subproblems.common.affine_coefficients`): no formula is
+written twice.
 
 Solver.  The block passes its own chain :data:`P4_ATTEMPTS` (Clarabel at a gap
 of 1e-6, then robust Clarabel; no SCS) and scales the objective by
@@ -111,19 +107,15 @@ P4_ATTEMPTS = (("clarabel-gap1e-6", cp.CLARABEL, {**_solver.CLARABEL_BASE,
                                                    "tol_gap_abs": 1e-6, "tol_gap_rel": 1e-6}),
                _solver.ATTEMPTS[1])
 
-#: Factor on the objective ``psi - lambda omega`` handed to the solver (the optimum is
-#: the same point; only the objective's scale changes).  Near a Dinkelbach fixed point
-#: the objective is about 1e-3 while the constraints carry numbers of 1 to 1e3, and
-#: Clarabel then stopped at points below the optimum.  Measured on the final design of
-#: MSEE-FPow on seed 4 (N = 100, K = 5), trust radius 1 mm: unscaled, 131 iterations
-#: and ``optimal_inaccurate`` at ``psi - lambda omega = -1.5e-3`` (although the
-#: expansion point itself is feasible with value 0); scaled by 10 to 1000, 37 to 42
-#: iterations, ``optimal``, +1.4e-5.  The acceptance rule rejected those answers, so
-#: they never entered a design, but they cost solves and stopped visits early.  The
-#: other blocks keep their objectives unscaled: scaling (P1.2), (P2) and (P3.1) by 100
-#: as well made (P1.2)'s solves more accurate but lowered the final MSEE of MSEE-Seq on
-#: all five drops tried (paper drop, seeds 0, 2, 5, 6: 47.43 against 48.10 Mbit/J on
-#: the paper drop), so it was left out.
+#: Factor on the objective ``psi - lambda omega`` handed to the solver (same optimum,
+#: other scale).  Near a Dinkelbach fixed point the objective is about 1e-3 while the
+#: constraints carry numbers of 1 to 1e3, and Clarabel stopped below the optimum: at
+#: MSEE-FPow's final design on seed 4 (N = 100, K = 5), 1 mm trust radius, unscaled:
+#: 131 iterations, ``optimal_inaccurate``, ``psi - lambda omega = -1.5e-3`` although
+#: the expansion point is feasible with value 0; scaled by 10 to 1000: 37 to 42
+#: iterations, ``optimal``, +1.4e-5.  The joint schemes use it in their tight phase
+#: only (:data:`thzuur_lib.bcd.LOOSE_OPTIONS` says why); (P1.2), (P2), (P3.1) stay
+#: unscaled (scaled by 100 they lowered MSEE-Seq's result on all five drops tried).
 OBJECTIVE_SCALE = 100.0
 
 _PB_FLOOR = 1e-12  # W; k3 = p_b must be > 0 inside f42/f44 (log of k3)
@@ -249,7 +241,8 @@ class P45Model:
 
 
 def build_p45_model(design: Design, params: Params, ue: np.ndarray,
-                    objective: str = "msee", dpp: bool = False) -> P45Model:
+                    objective: str = "msee", dpp: bool = False,
+                    objective_scale: float | None = None) -> P45Model:
     """Build the (P4.5) model for the fixed schedule and powers of ``design``.
 
     Parameters
@@ -334,6 +327,7 @@ def build_p45_model(design: Design, params: Params, ue: np.ndarray,
             par["f41_rr"] = cp.Parameter(M, nonneg=True, name="f41_rr")
             par["f41_ww"] = cp.Parameter(M, nonneg=True, name="f41_ww")
             par["dl_g"] = cp.Parameter((M, 2), name="dl_g")
+    scale = OBJECTIVE_SCALE if objective_scale is None else float(objective_scale)
     b = 0.5 * p.a_f
     Sel = np.zeros((M, N))
     Sel[np.arange(M), nn] = 1.0
@@ -394,7 +388,7 @@ def build_p45_model(design: Design, params: Params, ue: np.ndarray,
                 cons.append(psi <= 0)
         else:
             cons.append(psi <= 0)
-        return cp.Problem(cp.Maximize(OBJECTIVE_SCALE * (psi - par["lam"] * omega)), cons)
+        return cp.Problem(cp.Maximize(scale * (psi - par["lam"] * omega)), cons)
 
     zeta_nk, pk_nk, pb_n, pu_n = design.zeta, design.pk, design.pb, design.pu
 
@@ -442,7 +436,7 @@ def _project(design: Design, q: np.ndarray, v: np.ndarray, params: Params,
 def solve_p4(design: Design, params: Params, ue: np.ndarray, objective: str = "msee",
              max_rounds: int = 15, eps2: float | None = None, delta0: float = 5.0,
              delta_min: float = 0.05, tol: float = 1e-4, stall_tol: float | None = 2e-3,
-             resume: bool = True) -> BlockProposal:
+             resume: bool = True, objective_scale: float | None = None) -> BlockProposal:
     """Block (P4): Dinkelbach's method (Algorithm 1) on (P4.5), with a trust region.
 
     Parameters
@@ -472,6 +466,18 @@ def solve_p4(design: Design, params: Params, ue: np.ndarray, objective: str = "m
         while the other blocks, solved next, move the expansion point
         anyway; the block-coordinate loop returns to (P4) as long as its
         pass gain exceeds ``eps1``.  ``None``: Dinkelbach to ``|F| <= eps2``.
+    resume : bool
+        Trust-radius memory across visits: each visit stores the radius of
+        its last round in ``meta["p4_delta_end"]`` of the returned design
+        (m), and the next visit starts at ``min(delta0, 2 p4_delta_end)``
+        instead of ``delta0``; within a visit an accepted round whose step
+        reached the radius doubles it again (at most ``delta0``).  A visit
+        that restarted at ``delta0`` after the radius had shrunk spent
+        solves on steps the acceptance rule then rejected.  ``False``: every
+        visit starts at ``delta0`` and the radius only shrinks.
+    objective_scale : float, optional
+        Factor on the model's objective for the solver; default
+        :data:`OBJECTIVE_SCALE` (accurate near a Dinkelbach fixed point).
 
     Returns
     -------
@@ -495,7 +501,7 @@ def solve_p4(design: Design, params: Params, ue: np.ndarray, objective: str = "m
     status, solver_s, model_value = "not solved", 0.0, None
     try:
         tb = time.perf_counter()
-        model = build_p45_model(design, p, ue, objective)
+        model = build_p45_model(design, p, ue, objective, objective_scale=objective_scale)
         info["build_s"] = time.perf_counter() - tb
         info["pairs"] = int(len(model.pairs))
     except Exception as exc:  # never crash a run
