@@ -170,7 +170,9 @@ def grade_folder(submissions: str | Path, autograder: str | Path, jobs: int = 1,
         Notebooks graded at the same time (one child process and kernel each).
     timeout : float
         Seconds allowed per notebook; a notebook that takes longer scores 0
-        with status ``timeout``.
+        with status ``timeout``.  A notebook whose grading ends with status
+        ``error`` is graded once more, alone (a kernel can fail to start when
+        two start at once); its feedback then says so.
 
     Returns
     -------
@@ -184,6 +186,23 @@ def grade_folder(submissions: str | Path, autograder: str | Path, jobs: int = 1,
         raise FileNotFoundError(f"no *.ipynb in {submissions}")
     ctx = _context()
     rows = {p.name: Row(p.name, {q: 0.0 for q in possible}, dict(possible)) for p in paths}
+    _grade_batch(paths, rows, autograder, jobs, timeout, ctx)
+    # a notebook that could not be graded at all gets one more attempt, alone: a
+    # kernel that fails to start beside another one is not the student's fault
+    again = [p for p in paths if rows[p.name].status == ERROR]
+    first = {p.name: list(rows[p.name].feedback) for p in again}
+    for p in again:
+        rows[p.name] = Row(p.name, {q: 0.0 for q in possible}, dict(possible))
+    _grade_batch(again, rows, autograder, 1, timeout, ctx)
+    for p in again:
+        if rows[p.name].status != ERROR:
+            rows[p.name].feedback.append("graded at the second attempt; the first ended with: "
+                                         + "; ".join(first[p.name]))
+    return [rows[p.name] for p in paths]
+
+
+def _grade_batch(paths, rows: dict, autograder: str, jobs: int, timeout: float, ctx) -> None:
+    """Grade ``paths`` into ``rows``, ``jobs`` child processes at a time."""
     pending, running = list(paths), {}
     while pending or running:
         while pending and len(running) < max(1, jobs):
@@ -203,7 +222,6 @@ def grade_folder(submissions: str | Path, autograder: str | Path, jobs: int = 1,
                 rows[name].status = TIMEOUT
                 rows[name].feedback = [f"not finished after {timeout:g} s"]
                 del running[name]
-    return [rows[p.name] for p in paths]
 
 
 def write_csv(rows: list[Row], path: str | Path) -> None:
