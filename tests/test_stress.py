@@ -117,7 +117,7 @@ def _fake(kind):
         elif kind == "masr-c9":  # MASR-Seq may exceed P_lim: not counted as infeasible
             r.report = tl.check_constraints(r.design, params.replace(P_lim=1.0))
             r.records = [{"masr": r.metrics.masr, "steps": [
-                {"block": "p4", "status": "optimal", "info": {"solver_attempts": ["clarabel", "scs"]}},
+                {"block": "p4", "status": "optimal", "info": {"attempts": ["clarabel", "scs"]}},
                 {"block": "p1", "status": "exception", "reason": "ValueError: boom"}]}]
         return r
     return run

@@ -129,14 +129,9 @@ def setting_command(setting: dict, scheme: str) -> str:
 
 # --------------------------------------------------------------------- one run
 def _attempt_names(info: dict) -> list:
-    out = []
-    for key in ("attempt", "attempts", "solver_attempts"):
-        val = info.get(key)
-        if isinstance(val, str):
-            out.append(val)
-        elif isinstance(val, list):
-            out += [a for a in val if isinstance(a, str)]
-    return out
+    """The solver attempts of one block step (``info["attempts"]``, the block protocol's key)."""
+    val = info.get("attempts")
+    return [a for a in val if isinstance(a, str)] if isinstance(val, list) else []
 
 
 def _solver_usage(records: list) -> dict:
