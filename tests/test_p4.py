@@ -212,7 +212,6 @@ def test_model_optimum_is_not_below_a_converged_point():
     returned -2.3e-4 (optimal_inaccurate) before the objective was scaled
     (``p4_trajectory.OBJECTIVE_SCALE``)."""
     from thzuur_lib import run_scheme
-    from thzuur_lib.subproblems.common import solve_model
     from thzuur_lib.subproblems.p4_trajectory import P4_ATTEMPTS
     p = Params().replace(K=3, dt=0.2)
     ue = paper_drop(p)
@@ -220,6 +219,6 @@ def test_model_optimum_is_not_below_a_converged_point():
     model = build_p45_model(d, p, ue)
     lam = exact_ratio(d, p, ue)[2]
     model.set_point(d.q, d.v, lam, 1e-3, p, ue)
-    sol = solve_model(model.problem, P4_ATTEMPTS)
+    sol = solver_mod.solve_problem(model.problem, attempts=P4_ATTEMPTS)
     assert sol.status == cp.OPTIMAL
     assert float(model.variables["psi"].value) - lam * float(model.variables["omega"].value) > -1e-6

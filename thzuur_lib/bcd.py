@@ -57,7 +57,7 @@ LOOSE_OPTIONS = {"p4": {"objective_scale": 1.0}}
 
 
 def _options(b: str, opts: dict, tight: bool, tight_options: dict, loose_options: dict) -> dict:
-    """A block's options: the tight phase's, overridden by the caller's own."""
+    """A block's options: the tight or the loose phase's, overridden by the caller's own."""
     return {**(tight_options if tight else loose_options).get(b, {}), **opts.get(b, {})}
 
 

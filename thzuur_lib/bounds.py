@@ -36,6 +36,7 @@ try:  # cvxpy is a hard dependency of the solvers, but keep numpy use light
 except ImportError:  # pragma: no cover
     cp = None
 
+from .channel import inverse_path_loss
 from .params import Params
 
 __all__ = [
@@ -373,8 +374,7 @@ def f43(x, p):
 
     In (P4.4): ``x = u_k[n]`` (m), ``p = a_f`` (1/m).
     """
-    x, p = _arr(x), _arr(p)
-    return x ** 2 * np.exp(p * x)
+    return inverse_path_loss(_arr(x), _arr(p))
 
 
 def f43_grad(x, p):

@@ -24,9 +24,11 @@ from .design import Design
 from .params import Params
 
 __all__ = ["NoCyclicPathError", "circle_path", "piriform_path", "initial_trajectory",
-           "initial_schedule", "initial_design", "velocities_from_path"]
+           "initial_schedule", "initial_design", "velocities_from_path", "path_design",
+           "path_ok", "widest_piriform", "PATH_CONSTRAINTS"]
 
-_PATH_CONSTRAINTS = ("C10", "C11", "C12", "C13", "C14")
+#: The constraints a path alone decides (C10 to C14).
+PATH_CONSTRAINTS = ("C10", "C11", "C12", "C13", "C14")
 
 
 class NoCyclicPathError(ValueError):
@@ -82,15 +84,28 @@ def initial_schedule(params: Params) -> np.ndarray:
     return zeta
 
 
-def _path_design(params: Params, q: np.ndarray, zeta: np.ndarray) -> Design:
+def path_design(params: Params, q: np.ndarray, zeta: np.ndarray) -> Design:
+    """The initial design's powers (Section IV) on the schedule ``zeta`` and the path ``q`` (m)."""
     N, K = zeta.shape
     return Design(zeta=zeta, pk=zeta * params.pk_ave, pu=np.full(N, params.pu_ave),
                   pb=np.full(N, params.pb_ave), q=q, v=velocities_from_path(q, params.dt))
 
 
-def _path_ok(design: Design, params: Params) -> bool:
+def path_ok(design: Design, params: Params) -> bool:
+    """Whether ``design`` passes the path constraints C10 to C14."""
     rep = check_constraints(design, params)
-    return all(rep[c].holds for c in _PATH_CONSTRAINTS)
+    return all(rep[c].holds for c in PATH_CONSTRAINTS)
+
+
+def widest_piriform(params: Params, zeta: np.ndarray | None = None,
+                    n_search: int = 201) -> float | None:
+    """The largest ``A_y`` in ``[0, R_u]`` (m, ``n_search`` points) whose piriform loop
+    passes C10 to C14, or ``None``; ``zeta`` defaults to :func:`initial_schedule`."""
+    zeta = initial_schedule(params) if zeta is None else zeta
+    for A_y in np.linspace(params.R_u, 0.0, n_search):
+        if path_ok(path_design(params, piriform_path(params, float(A_y)), zeta), params):
+            return float(A_y)
+    return None
 
 
 def initial_trajectory(params: Params, n_search: int = 201) -> tuple[np.ndarray, dict]:
@@ -107,14 +122,13 @@ def initial_trajectory(params: Params, n_search: int = 201) -> tuple[np.ndarray,
     T_cyc = 2 * R / params.v_max
     if params.T >= T_cir:
         q = circle_path(params)
-        if _path_ok(_path_design(params, q, zeta), params):
+        if path_ok(path_design(params, q, zeta), params):
             return q, {"path": "circle", "radius_m": R, "T_min_circle_s": T_cir}
     if params.T >= T_cyc:
-        for A_y in np.linspace(R, 0.0, n_search):
-            q = piriform_path(params, float(A_y))
-            if _path_ok(_path_design(params, q, zeta), params):
-                return q, {"path": "piriform", "A_y_m": float(A_y), "T_min_circle_s": T_cir,
-                           "T_min_cyclic_s": T_cyc}
+        A_y = widest_piriform(params, zeta, n_search)
+        if A_y is not None:
+            return piriform_path(params, A_y), {"path": "piriform", "A_y_m": A_y,
+                                                "T_min_circle_s": T_cir, "T_min_cyclic_s": T_cyc}
     raise NoCyclicPathError(
         f"no cyclic path fits T = {params.T} s: the circle needs T >= 2 pi R_u / v_max = "
         f"{T_cir:.2f} s and a piriform loop needs at least T >= 2 R_u / v_max = {T_cyc:.2f} s "
@@ -126,5 +140,5 @@ def initial_trajectory(params: Params, n_search: int = 201) -> tuple[np.ndarray,
 def initial_design(params: Params) -> Design:
     """The paper's initial feasible point (Section IV); passes C1 to C14."""
     q, note = initial_trajectory(params)
-    d = _path_design(params, q, initial_schedule(params))
+    d = path_design(params, q, initial_schedule(params))
     return d.with_(meta={**note, "c13_mode": params.c13_mode})

@@ -20,7 +20,7 @@ from .metrics import Metrics, evaluate
 from .params import Params
 
 __all__ = ["RunResult", "SCHEMES", "register_scheme", "run_scheme", "scheme_names",
-           "InfeasibleStartError", "block_constraints"]
+           "InfeasibleStartError"]
 
 
 @dataclass
@@ -131,17 +131,11 @@ class InfeasibleStartError(ValueError):
     """
 
 
-def block_constraints() -> dict:
-    """The constraints each block can change (``subproblems.BLOCK_SPECS``), by block name."""
-    from .subproblems.common import BLOCK_SPECS
-    return {b: spec.constraints for b, spec in BLOCK_SPECS.items()}
-
-
 def _check_start(name: str, design: Design, params: Params, blocks, objective: str) -> None:
     rep = check_constraints(design, params)
     failed = [c for c in rep.failed() if not (objective == "masr" and c == "C9")]
-    can = block_constraints()
-    stuck = [c for c in failed if not any(c in can[b] for b in blocks)]
+    from .subproblems.common import BLOCK_SPECS
+    stuck = [c for c in failed if not any(c in BLOCK_SPECS[b].constraints for b in blocks)]
     if stuck:
         what = ", ".join(f"{c} by {rep[c].violation:.3g} {rep[c].unit}".strip() for c in stuck)
         raise InfeasibleStartError(

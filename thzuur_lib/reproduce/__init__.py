@@ -36,17 +36,14 @@ from .pipeline import reproduce
 from .runner import BACKENDS, run_many
 from .summary import montecarlo_table, summary_numbers
 from .tables import figure_table, write_csv
-from ..params import Params as _Params
 from ..power import lowest_flight_power
 
-#: ``Params.from_dict`` under its old name here.
-params_from_dict = _Params.from_dict
 
 __all__ = [
     "Job", "ModeSpec", "FigureSpec", "MODES", "FIGURES", "ALL_SCHEMES", "OPT_SCHEMES",
     "PAPER_VALUES", "default_mode", "get_mode", "default_cache_dir", "source_hash",
     "core_modules", "cache_key", "run_cached", "run_many", "BACKENDS", "figure_runs", "all_jobs",
-    "params_from_dict", "figure_2", "figure_3", "figure_4", "figure_5", "figure_6", "figure_7",
+    "figure_2", "figure_3", "figure_4", "figure_5", "figure_6", "figure_7",
     "figure_8", "figure_9", "figure_10", "FIGURE_FUNCTIONS", "figure_table", "write_csv",
     "lowest_flight_power", "C3_READINGS", "C3_SUM_FIGURES", "montecarlo_table",
     "summary_numbers", "reproduce", "CacheCorruptionWarning", "CLAIMS", "evaluate_claims",

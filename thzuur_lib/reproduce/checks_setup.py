@@ -15,15 +15,12 @@ import numpy as np
 from . import results as rs
 from .claim_registry import claim
 from .experiments import PAPER_VALUES
+from .summary import gain_pct
 from .verdicts import (BENCH, FAILS, HOLDS, JOINT, MSEE_OPT, NOISE, PARTLY, all_any, close_to,
                        have, per_scheme, rounded, steps_against, worst)
 
 _ITERS = PAPER_VALUES["iterations"]
 _MASR_SEQ = PAPER_VALUES["masr_seq_msee_mbit_per_joule"]
-
-
-def _gain(r, init) -> float:
-    return 100.0 * (rs.msee(r) / rs.msee(init) - 1.0)
 
 
 def _on_setup(*needs):
@@ -67,7 +64,7 @@ def gain_claim(schemes):
 
     @_on_setup("initial", *schemes)
     def check(d):
-        gains = {s: _gain(d[s], d["initial"]) for s in schemes}
+        gains = {s: gain_pct(d[s], d["initial"]) for s in schemes}
         v = worst(close_to(gains[s], paper[s]) for s in schemes)
         note = ", ".join(f"{s} {gains[s]:+.1f} % (paper {paper[s]:+.1f} %)" for s in schemes)
         return v, {"gain_pct": {s: rounded(g, 2) for s, g in gains.items()},

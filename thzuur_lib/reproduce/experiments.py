@@ -74,12 +74,12 @@ def check_job(job: Job) -> None:
     if job.scheme not in _schemes.SCHEMES:
         raise ValueError(f"unknown scheme {job.scheme!r}; choose one of "
                          f"{', '.join(_schemes.scheme_names())}")
-    if isinstance(job.drop, str) and job.drop != "paper":  # "paper" or a seed, never "7"
-        raise ValueError(f"drop must be 'paper' or an integer seed >= 0, got {job.drop!r}")
     try:
-        parse_drop(job.drop)
+        ok = parse_drop(job.drop) == job.drop      # "paper" or a seed; never "7" or None
     except ValueError:
-        raise ValueError(f"drop must be 'paper' or an integer seed >= 0, got {job.drop!r}") from None
+        ok = False
+    if not ok:
+        raise ValueError(f"drop must be 'paper' or an integer seed >= 0, got {job.drop!r}")
 
 
 # --------------------------------------------------------------------- modes

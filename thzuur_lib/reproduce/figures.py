@@ -170,13 +170,15 @@ def figure_6(entries, fig=None, mode=None):
 
 def _sweep_figure(entries, name, xlabel, ylabel, title, fig, mode, logx=False):
     fig, (ax,) = new_figure(fig, figsize=(6.4, 4.0))
-    for s, pts in sweep_series(entries, name).items():
+    series = sweep_series(entries, name)
+    for s, pts in series.items():
         scheme_line(ax, s, [x for x, _, _ in pts], [y for _, y, _ in pts], markevery=1)
     ax.set(xlabel=xlabel, ylabel=ylabel, title=title)
     if logx:
         from matplotlib.ticker import FixedLocator, NullFormatter, ScalarFormatter
         ax.set_xscale("log", base=2)
-        ax.xaxis.set_major_locator(FixedLocator(sorted({lab["p_ave"] for lab, _ in entries})))
+        ax.xaxis.set_major_locator(FixedLocator(sorted({x for pts in series.values()
+                                                          for x, _, _ in pts})))
         ax.xaxis.set_major_formatter(ScalarFormatter())
         ax.xaxis.set_minor_formatter(NullFormatter())
     ax.grid(alpha=0.3)

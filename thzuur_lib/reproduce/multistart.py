@@ -171,7 +171,7 @@ def _run_task(index: int, task: Task) -> tuple[int, StartOutcome]:
         if not isinstance(exc, ValueError):
             out.error += "\n" + traceback.format_exc(limit=3)[-600:]
         return index, out
-    rep = check_constraints(res.design, p)
+    rep = res.report                      # C1-C14 of the returned design, checked by run_scheme
     out.msee = float(res.metrics.msee)
     out.afpc = float(res.metrics.afpc)
     out.feasible = bool(rep.feasible)

@@ -21,15 +21,13 @@ import numpy as np
 
 from ..constraints import check_constraints
 from ..design import Design
-from ..initial import (NoCyclicPathError, initial_design, initial_schedule, piriform_path,
-                       velocities_from_path)
+from .. import initial as _initial
+from ..initial import (PATH_CONSTRAINTS, NoCyclicPathError, initial_design, initial_schedule,
+                       path_design, piriform_path)
 from ..params import Params
 
 __all__ = ["Start", "path_start", "circle_start", "piriform_start", "widest_piriform",
            "resample_path", "transfer_start", "standard_starts"]
-
-_PATH_CONSTRAINTS = ("C10", "C11", "C12", "C13", "C14")
-
 
 # ------------------------------------------------------------------ starts
 @dataclass(frozen=True)
@@ -71,10 +69,7 @@ def path_start(params: Params, q: np.ndarray) -> Design:
     if q.shape != (params.N, 2):
         raise ValueError(f"q must have shape ({params.N}, 2) for N = {params.N} slots, "
                          f"got {q.shape}")
-    zeta = initial_schedule(params)
-    return Design(zeta=zeta, pk=zeta * params.pk_ave, pu=np.full(params.N, params.pu_ave),
-                  pb=np.full(params.N, params.pb_ave), q=q, v=velocities_from_path(q, params.dt),
-                  meta={"path": "given"})
+    return path_design(params, q, initial_schedule(params)).with_(meta={"path": "given"})
 
 
 def _circle_points(params: Params, radius: float, clockwise: bool) -> np.ndarray:
@@ -92,7 +87,7 @@ def _circle_points(params: Params, radius: float, clockwise: bool) -> np.ndarray
 
 def _require_path(design: Design, params: Params, what: str) -> Design:
     rep = check_constraints(design, params)
-    bad = [c for c in _PATH_CONSTRAINTS if not rep[c].holds]
+    bad = [c for c in PATH_CONSTRAINTS if not rep[c].holds]
     if bad:
         raise ValueError(f"{what} fails " + ", ".join(
             f"{c} by {rep[c].violation:.3g} {rep[c].unit}".strip() for c in bad)
@@ -127,20 +122,18 @@ def circle_start(params: Params, radius: float | None = None, clockwise: bool = 
 def widest_piriform(params: Params, n_search: int = 201) -> float:
     """The largest ``A_y`` in ``[0, R_u]`` (m) whose piriform loop passes C10 to C14.
 
-    The same 1-D search as :func:`thzuur_lib.initial.initial_trajectory`
-    (which only tries it when the circle does not fit).
+    :func:`thzuur_lib.initial.widest_piriform`, the search of the initial
+    trajectory, with an error when no loop passes.
 
     Raises
     ------
     ValueError
         When no loop of the search passes.
     """
-    for A_y in np.linspace(params.R_u, 0.0, n_search):
-        d = path_start(params, piriform_path(params, float(A_y)))
-        rep = check_constraints(d, params)
-        if all(rep[c].holds for c in _PATH_CONSTRAINTS):
-            return float(A_y)
-    raise ValueError(f"no piriform loop passes C10-C14 for T = {params.T} s")
+    A_y = _initial.widest_piriform(params, n_search=n_search)
+    if A_y is None:
+        raise ValueError(f"no piriform loop passes C10-C14 for T = {params.T} s")
+    return A_y
 
 
 def piriform_start(params: Params, A_y: float | None = None) -> Design:

@@ -9,7 +9,9 @@ only in its mathematics:
    P2: :class:`P2Model`, P3: :class:`P3Model`, P4: :class:`P45Model`);
 2. **set the point**: load the expansion point of the next SCA or Dinkelbach
    round into the model (P2 has none: one convex solve);
-3. **solve** it through the block's solver chain (:func:`solve_model`), turn
+3. **solve** it through the block's solver chain
+   (:func:`thzuur_lib.solver.solve_problem`, looked up at call time so a test can
+   monkeypatch it), turn
    the answer into a candidate design (projection, rounding), evaluate the
    candidate exactly (:func:`exact_value`) and keep the best.
 
@@ -43,7 +45,7 @@ from ..params import Params
 
 __all__ = ["BlockSpec", "BLOCK_SPECS", "INFO_KEYS", "ScheduledPairs", "scheduled_pairs",
            "rate_weight", "project_power", "report_value", "exact_value", "check_objective",
-           "solve_model", "new_info", "record_solve", "block_options", "affine_coefficients",
+           "new_info", "record_solve", "block_options", "affine_coefficients",
            "power_from_solution", "power_block_doc", "pair_channel"]
 
 #: Keys every block's ``info`` holds, with one meaning across blocks.
@@ -278,17 +280,6 @@ def affine_coefficients(fn, nvar: int):
 
 
 # ------------------------------------------------------------------ solve
-def solve_model(problem, attempts=None) -> _solver.SolveInfo:
-    """Solve a block's model through a solver chain (default :data:`thzuur_lib.solver.ATTEMPTS`).
-
-    Looks up :func:`thzuur_lib.solver.solve_problem` at call time, so a test
-    can replace the chain with ``monkeypatch.setattr(solver, "solve_problem", ...)``.
-    """
-    if attempts is None:
-        return _solver.solve_problem(problem)
-    return _solver.solve_problem(problem, attempts=attempts)
-
-
 def new_info(start_value: float, **extra) -> dict:
     """An ``info`` dict with the keys of :data:`INFO_KEYS` (no solve yet)."""
     info = {"iterations": 0, "stop": "", "best_iter": 0, "exact_trace": [start_value],

@@ -68,7 +68,7 @@ from ..metrics import evaluate
 from ..params import Params
 from ..power import flight_power
 from .common import (affine_coefficients, check_objective, exact_value, rate_weight,
-                     report_value, solve_model)
+                     report_value)
 from .p1_rounding import (ZT_FLOOR, binary_candidates, recover_power, repair_schedule,
                           round_schedule, round_schedule_argmax)
 
@@ -391,7 +391,7 @@ def solve_p1(design: Design, params: Params, ue: np.ndarray, objective: str = "m
                 break
             model.set_point(zt0, pt0, mu)
             try:
-                sinfo = solve_model(model.problem, P1_ATTEMPTS)
+                sinfo = _solver.solve_problem(model.problem, attempts=P1_ATTEMPTS)
             except Exception as exc:  # cvxpy errors must not crash the block
                 status = f"exception: {type(exc).__name__}: {str(exc)[:120]}"
                 stop = "solver_failure"

@@ -37,13 +37,13 @@ import cvxpy as cp
 import numpy as np
 
 from .. import bounds
+from .. import solver as _solver
 from ..blocks import BlockProposal
 from ..design import Design
 from ..metrics import evaluate
 from ..params import Params
 from .common import (ScheduledPairs, check_objective, exact_value, new_info, power_block_doc,
-                     pair_channel, power_from_solution, record_solve, report_value,
-                     solve_model)
+                     pair_channel, power_from_solution, record_solve, report_value)
 
 __all__ = ["solve_p2", "build_p2_model", "P2Model", "p2_constants", "p2_model_value_at"]
 
@@ -164,7 +164,7 @@ def solve_p2(design: Design, params: Params, ue: np.ndarray, objective: str = "m
             info["stop"] = f"skipped: users {empty} have no active slot"
             return BlockProposal(design, status=info["stop"],
                                  solve_s=time.perf_counter() - t0, info=info)
-        sinfo = solve_model(model.problem)
+        sinfo = _solver.solve_problem(model.problem)
     except (cp.error.SolverError, cp.error.DCPError, ArithmeticError, ValueError) as exc:
         info["error"] = f"{type(exc).__name__}: {str(exc)[:200]}"
         info["stop"] = "exception"

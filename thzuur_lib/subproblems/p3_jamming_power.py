@@ -33,13 +33,13 @@ import cvxpy as cp
 import numpy as np
 
 from .. import bounds
+from .. import solver as _solver
 from ..blocks import BlockProposal
 from ..design import Design
 from ..metrics import evaluate
 from ..params import Params
 from .common import (ScheduledPairs, check_objective, exact_value, new_info, power_block_doc,
-                     pair_channel, power_from_solution, record_solve, report_value,
-                     solve_model)
+                     pair_channel, power_from_solution, record_solve, report_value)
 
 __all__ = ["solve_p3", "build_p3_model", "P3Model", "p3_constants", "p3_model_value_at",
            "p3_exact_value_at"]
@@ -234,7 +234,7 @@ def solve_p3(design: Design, params: Params, ue: np.ndarray, objective: str = "m
                     model.set_point(pb0)
                 else:
                     model = build_p3_model(design, params, ue, pb0, parametrized=False)
-            sinfo = solve_model(model.problem)
+            sinfo = _solver.solve_problem(model.problem)
             record_solve(info, sinfo)
             solver_s += sinfo.solver_s
             status = sinfo.status

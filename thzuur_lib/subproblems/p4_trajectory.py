@@ -91,7 +91,7 @@ from ..metrics import evaluate
 from ..params import Params
 from ..rates import rate_bs, rate_relay
 from .common import (affine_coefficients, check_objective, new_info, record_solve, report_value,
-                     scheduled_pairs, solve_model)
+                     scheduled_pairs)
 
 __all__ = ["solve_p4", "build_p45_model", "P45Model", "exact_ratio", "P4_ATTEMPTS",
            "OBJECTIVE_SCALE"]
@@ -518,7 +518,7 @@ def solve_p4(design: Design, params: Params, ue: np.ndarray, objective: str = "m
         tr = time.perf_counter()
         model.set_point(cur.q, cur.v, lam, delta, p, ue)
         try:
-            sol = solve_model(model.problem, P4_ATTEMPTS)
+            sol = _solver.solve_problem(model.problem, attempts=P4_ATTEMPTS)
         except Exception as exc:  # cvxpy errors: stop, keep the best so far
             status = f"error: {type(exc).__name__}: {str(exc)[:120]}"
             info["statuses"].append(status)
