@@ -29,12 +29,13 @@ from ..constraints import check_constraints
 from ..design import Design
 from ..metrics import evaluate
 from ..params import Params
-from .starts import (Start, circle_start, path_start, piriform_start, resample_path,
+from . import starts as _starts
+from .starts import (Start, circle_start, path_start, piriform_start, resample_path,  # noqa: F401
                      standard_starts, transfer_start, widest_piriform)
 
-__all__ = ["Start", "Task", "StartOutcome", "MultiStartResult", "path_start", "circle_start",
-           "piriform_start", "widest_piriform", "resample_path", "transfer_start",
-           "standard_starts", "run_tasks", "multistart"]
+#: The start designs of :mod:`~thzuur_lib.reproduce.starts`, re-exported, and the runners.
+__all__ = [*_starts.__all__, "Task", "StartOutcome", "MultiStartResult", "run_tasks",
+           "multistart"]
 
 
 @dataclass(frozen=True)

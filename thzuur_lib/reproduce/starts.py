@@ -29,6 +29,7 @@ from ..params import Params
 __all__ = ["Start", "path_start", "circle_start", "piriform_start", "widest_piriform",
            "resample_path", "transfer_start", "standard_starts"]
 
+
 # ------------------------------------------------------------------ starts
 @dataclass(frozen=True)
 class Start:
