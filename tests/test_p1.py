@@ -45,6 +45,26 @@ def test_model_is_dcp_and_dpp(small):
     assert var["zt"].shape == (params.N, params.K) and var["pt"].shape == (params.N, params.K)
 
 
+def test_one_model_serves_every_budget(small):
+    """The process's model is reused across C3/C4 budgets and solves as a fresh one."""
+    params, ue, design = small
+    low = params.replace(pk_ave=0.5 * params.pk_ave)
+    assert low.pk_ave < params.pk_ave
+    coef = p1.p1_coefficients(design, low, ue)
+    shared = p1.p1_model_for(p1.p1_coefficients(design, params, ue), params)
+    again = p1.p1_model_for(coef, low)
+    assert again is shared and again.pk_ave.value == low.pk_ave
+    fresh = p1.P1Model(coef, low)
+    values = []
+    for model in (again, fresh):
+        model.set_point(design.zeta, design.pk * design.zeta, 0.01)
+        model.problem.solve(solver=cp.CLARABEL, **thzuur_lib.solver.CLARABEL_BASE)
+        values.append(model.problem.value)
+        # C3 under the lower budget holds in the relaxed solution
+        assert np.all(model.variables["pt"].value.sum(axis=0) / params.N <= low.pk_ave + 1e-6)
+    assert values[0] == pytest.approx(values[1], rel=1e-9)
+
+
 def test_f1_ub_coefficients_match_bounds(small):
     params, ue, design = small
     rng = np.random.default_rng(0)

@@ -119,6 +119,27 @@ def test_run_many_dedupes_keeps_order_and_uses_cache(calls, tmp_path):
     assert len(calls) == 3 and all(r["cache_hit"] for r in again)
 
 
+def test_scheme_runs_rebuild_run_results_from_the_cache(calls, tmp_path):
+    p = tl.Params()
+    runs = R.scheme_runs(("initial", "msee-fpow"), p, "paper", n_jobs=1, cache_dir=tmp_path)
+    assert list(runs) == ["initial", "msee-fpow"] and len(calls) == 2
+    again = R.scheme_runs(("initial", "msee-fpow"), p, "paper", n_jobs=1, cache_dir=tmp_path)
+    assert len(calls) == 2                       # both read from the cache
+    ue = tl.paper_drop(p)
+    for name, res in again.items():
+        assert isinstance(res, S.RunResult) and res.scheme == name
+        direct = S.run_initial(p, ue)            # the fakes return the initial design
+        np.testing.assert_array_equal(res.design.q, direct.design.q)
+        # metrics and report are evaluated again from the design, not copied: the fake
+        # MSEE-FPow stored a made-up 10 % gain, the rebuilt run has the exact value
+        assert res.metrics.msee == pytest.approx(direct.metrics.msee, rel=1e-12)
+        assert res.report.feasible and res.design.meta.get("path") == "circle"
+        assert res.msee_history == runs[name].msee_history
+    assert again["msee-fpow"].msee_history[-1] == pytest.approx(1.1 * direct.metrics.msee)
+    with pytest.raises(ValueError, match="no params or ue"):
+        S.RunResult.from_json({"scheme": "initial", "design": {}, "msee_history": []})
+
+
 # ------------------------------------------------------------------- specs
 def test_figure_specs_cover_fig2_to_fig10():
     assert list(R.FIGURES) == [f"fig{i}" for i in range(2, 11)]

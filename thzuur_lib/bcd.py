@@ -9,9 +9,13 @@ history never falls.
   them.  The loop stops when a whole pass over the blocks raises the
   objective by a fraction below ``eps1``.
 * :func:`run_max_improvement` (MSEE-MI, MSEE-FTrj): every block is solved from
-  the same point (in parallel processes with joblib when ``n_jobs > 1``) and
-  the one with the largest exact gain is kept; one iteration is one such
-  round.  The loop stops when the best fractional gain is below ``eps1``.
+  the same point (in ``n_jobs`` threads when ``n_jobs > 1``) and the one with
+  the largest exact gain is kept; one iteration is one such round.  The loop
+  stops when the best fractional gain is below ``eps1``.  Threads, not
+  processes: most of a block's time is spent inside Clarabel, which releases
+  the GIL, and threads cost nothing to start, where two loky processes took
+  about 1 s (measured on the paper drop: MSEE-FTrj 1.95 s with threads
+  against 3.30 s when it started the processes).
 
 Inexact early, tight at the end.  The blocks stop early by default (the
 stall rules of (P1) and (P4)), which is cheap while the loop is far from
@@ -24,6 +28,7 @@ keeps the inexact blocks to the end.  Before that, the blocks run with
 """
 from __future__ import annotations
 
+import contextlib
 import time
 from typing import Sequence
 
@@ -172,7 +177,7 @@ def run_max_improvement(design: Design, params: Params, ue: np.ndarray, blocks: 
                         n_jobs: int = 1, progress: bool = False, desc: str = "mi",
                         block_options: dict | None = None, tight_below: float | None = 10.0,
                         tight_options: dict | None = None, loose_options: dict | None = None):
-    """Algorithm 3 over ``blocks`` from ``design``; ``n_jobs`` processes per round.
+    """Algorithm 3 over ``blocks`` from ``design``; ``n_jobs`` threads per round.
 
     Returns ``(design, history, records)`` as :func:`run_sequential`; each
     record's ``steps`` holds the outcome of every block of that round.
@@ -183,10 +188,14 @@ def run_max_improvement(design: Design, params: Params, ue: np.ndarray, blocks: 
     t0 = time.perf_counter()
     records = []
     parallel = None
+    quiet = contextlib.nullcontext()
     if n_jobs != 1 and len(blocks) > 1:
         from joblib import Parallel
-        parallel = Parallel(n_jobs=n_jobs, backend="loky")
-    with _bar(progress, max_iter, desc) as bar:
+
+        from .solver import quiet_inaccurate
+        parallel = Parallel(n_jobs=n_jobs, backend="threading")
+        quiet = quiet_inaccurate()    # the solver's warning filter, once for all threads
+    with _bar(progress, max_iter, desc) as bar, quiet:
         for it in range(1, max_iter + 1):
             if parallel is not None:
                 from joblib import delayed

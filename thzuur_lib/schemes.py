@@ -74,6 +74,28 @@ class RunResult:
         }
         return out
 
+    @classmethod
+    def from_json(cls, data: dict) -> "RunResult":
+        """The run of a :meth:`to_json` dict (for example a cache entry).
+
+        The metrics and the C1 to C14 report are evaluated again from the
+        stored design, parameters and users with the exact formulas; the
+        stored figures are not trusted.  ``records`` and ``wall_s`` are the
+        stored ones (``wall_s`` is the time of the run that made the entry).
+        """
+        from .design import Design
+        if data.get("params") is None or data.get("ue") is None:
+            raise ValueError("the run dict has no params or ue; it was not made by to_json")
+        params = Params.from_dict(data["params"])
+        ue = np.asarray(data["ue"], dtype=float)
+        d = Design.from_dict(data["design"])
+        d = d.with_(meta={**d.meta, **data.get("design_meta", {})})
+        return cls(scheme=data["scheme"], design=d, metrics=evaluate(d, params, ue),
+                   report=check_constraints(d, params),
+                   msee_history=[float(x) for x in data["msee_history"]],
+                   records=list(data.get("records", [])), wall_s=float(data.get("wall_s", 0.0)),
+                   params=params, ue=ue)
+
 
 SCHEMES: dict[str, Callable[..., RunResult]] = {}
 
@@ -144,14 +166,15 @@ def _check_start(name: str, design: Design, params: Params, blocks, objective: s
 
 
 def default_mi_jobs() -> int:
-    """Processes for the blocks of one maximum-improvement round (Algorithm 3).
+    """Threads for the blocks of one maximum-improvement round (Algorithm 3).
 
     The paper solves the blocks of a round "in parallel"; so does the library,
-    with two processes, when it runs in a main process on a machine with at
-    least two cores.  Inside a worker process (``reproduce``'s loky pool, which
-    already runs several schemes at once) it stays at one.  ``$THZUUR_MI_JOBS``
+    with two threads (:func:`thzuur_lib.bcd.run_max_improvement` says why
+    threads), when it runs in a main process on a machine with at least two
+    cores.  Inside a worker process (``reproduce``'s loky pool, which already
+    runs several schemes at once) it stays at one.  ``$THZUUR_MI_JOBS``
     overrides both.  The answer does not depend on it: every block is
-    deterministic, so one and two processes give the same design.
+    deterministic, so one and two threads give the same design.
     """
     import multiprocessing
     env = os.environ.get("THZUUR_MI_JOBS", "").strip()

@@ -29,14 +29,16 @@ through :func:`thzuur_lib.blocks.apply_block`).
 """
 from __future__ import annotations
 
+import contextlib
 import functools
+import threading
 import time
 import warnings
 from dataclasses import dataclass, field
 
 import cvxpy as cp
 
-__all__ = ["SolveInfo", "solve_problem", "ATTEMPTS", "CLARABEL_BASE"]
+__all__ = ["SolveInfo", "solve_problem", "ATTEMPTS", "CLARABEL_BASE", "quiet_inaccurate"]
 
 #: Settings shared by every Clarabel attempt (see the module docstring).
 CLARABEL_BASE = {"direct_solve_method": "faer", "max_threads": 1}
@@ -79,6 +81,26 @@ class SolveInfo:
         return self.status in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE)
 
 
+@contextlib.contextmanager
+def quiet_inaccurate():
+    """Silence cvxpy's "Solution may be inaccurate" warning inside the block.
+
+    The status says it already, and the caller records it.  Python's warning
+    filters belong to the process, and ``warnings.catch_warnings`` is not
+    thread-safe, so :func:`solve_problem` only enters this in the main thread;
+    a caller that solves in threads (MSEE-MI's parallel round,
+    :func:`thzuur_lib.bcd.run_max_improvement`) enters it once around them.
+    """
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", message="Solution may be inaccurate")
+        yield
+
+
+def _quiet():
+    in_main = threading.current_thread() is threading.main_thread()
+    return quiet_inaccurate() if in_main else contextlib.nullcontext()
+
+
 @functools.lru_cache(maxsize=1)
 def _installed() -> frozenset:
     """``cp.installed_solvers()`` once per process (it imports every solver: 7 ms a call)."""
@@ -105,9 +127,7 @@ def solve_problem(prob: cp.Problem, attempts=ATTEMPTS, accept=None) -> SolveInfo
             continue
         t_attempt = time.perf_counter()
         try:
-            with warnings.catch_warnings():
-                # the status says it already; the caller records it
-                warnings.filterwarnings("ignore", message="Solution may be inaccurate")
+            with _quiet():
                 # warm_start=False: cvxpy's default (True) hands a re-solved problem to
                 # the cached Clarabel object through ``update()``, which keeps the
                 # equilibration of the first data set and every setting of an earlier

@@ -10,7 +10,7 @@ one job each:
                    :func:`all_jobs`, :data:`PAPER_VALUES` (specifications only)
 ``cache``          :func:`run_cached`, :func:`source_hash` (the core's sources),
                    the atomic, checksummed disk cache
-``runner``         :func:`run_many` (loky processes or a dask cluster)
+``runner``         :func:`run_many` (loky processes or a dask cluster), :func:`scheme_runs`
 ``results``        accessors that read a run dict (``msee(r)``, ``design(r)``, ...)
 ``tables``         the numbers each figure plots, and its CSV (:func:`figure_table`)
 ``figures``        ``figure_2`` .. ``figure_10``: runs -> matplotlib Figure, nothing written
@@ -33,7 +33,7 @@ from .experiments import (ALL_SCHEMES, C3_READINGS, C3_SUM_FIGURES, FIGURES, MOD
 from .figures import (FIGURE_FUNCTIONS, figure_2, figure_3, figure_4, figure_5, figure_6,
                       figure_7, figure_8, figure_9, figure_10)
 from .pipeline import reproduce
-from .runner import BACKENDS, run_many
+from .runner import BACKENDS, run_many, scheme_runs
 from .summary import montecarlo_table, summary_numbers
 from .tables import figure_table, write_csv
 from ..power import lowest_flight_power
@@ -42,7 +42,7 @@ from ..power import lowest_flight_power
 __all__ = [
     "Job", "ModeSpec", "FigureSpec", "MODES", "FIGURES", "ALL_SCHEMES", "OPT_SCHEMES",
     "PAPER_VALUES", "default_mode", "get_mode", "default_cache_dir", "source_hash",
-    "core_modules", "cache_key", "run_cached", "run_many", "BACKENDS", "figure_runs", "all_jobs",
+    "core_modules", "cache_key", "run_cached", "run_many", "scheme_runs", "BACKENDS", "figure_runs", "all_jobs",
     "figure_2", "figure_3", "figure_4", "figure_5", "figure_6", "figure_7",
     "figure_8", "figure_9", "figure_10", "FIGURE_FUNCTIONS", "figure_table", "write_csv",
     "lowest_flight_power", "C3_READINGS", "C3_SUM_FIGURES", "montecarlo_table",

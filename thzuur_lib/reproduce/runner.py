@@ -16,7 +16,7 @@ import numpy as np
 from .cache import default_cache_dir, lookup, run_cached
 from .experiments import Job, check_job
 
-__all__ = ["BACKENDS", "run_many", "expected_cost"]
+__all__ = ["BACKENDS", "run_many", "expected_cost", "scheme_runs"]
 
 BACKENDS = ("loky", "dask")
 
@@ -144,3 +144,33 @@ def run_many(jobs: Sequence[Job], n_jobs: int = 1, backend: str = "loky", schedu
     finally:
         bar.close()
     return [done[job] for job in jobs]
+
+
+def scheme_runs(schemes: Sequence[str], params=None, drop="paper", n_jobs: int = 2,
+                progress: bool = False, cache_dir=None) -> dict:
+    """``{scheme: RunResult}`` of several schemes on one setup, through the run cache.
+
+    The chapters that show the default setup's runs call this instead of
+    :func:`~thzuur_lib.schemes.run_scheme`: the runs go through
+    :func:`run_many` (cache first, the rest in ``n_jobs`` processes), so the
+    results chapter, which needs the same runs, reads them from the cache
+    instead of running them again.  Each dict is turned back into a
+    :class:`~thzuur_lib.schemes.RunResult` by
+    :meth:`~thzuur_lib.schemes.RunResult.from_json`, which evaluates the
+    metrics and C1 to C14 again from the stored design.
+
+    Parameters
+    ----------
+    schemes : sequence of str
+    params : Params, optional
+        Default ``Params()`` (the paper's Table 1).
+    drop : "paper" or int
+    n_jobs, progress, cache_dir
+        As in :func:`run_many`.
+    """
+    from ..params import Params
+    from ..schemes import RunResult
+    params = Params() if params is None else params
+    jobs = [Job(s, params, drop) for s in schemes]
+    runs = run_many(jobs, n_jobs=n_jobs, progress=progress, cache_dir=cache_dir)
+    return {job.scheme: RunResult.from_json(r) for job, r in zip(jobs, runs)}

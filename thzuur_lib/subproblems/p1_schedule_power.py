@@ -146,7 +146,8 @@ class P1Model:
     ``cp.Parameter``: the constants ``C_n``, ``D_kn`` of Term I (through
     :func:`~thzuur_lib.bounds.z1_cvx_epigraph`), the tangent plane of Term II
     and the penalty.  One instance therefore serves every visit of the block
-    with the same ``(N, K)`` and C3/C4 data; :func:`p1_model_for` keeps one per
+    with the same ``(N, K)`` and reading of C3 (the budgets are parameters too);
+    :func:`p1_model_for` keeps one per
     process, so cvxpy compiles (P1.2) once per process and shape instead of
     once per visit (about 0.3 s each on the default setup).
 
@@ -183,15 +184,18 @@ class P1Model:
         self.w = cp.Parameter((N, K), name="pen_w")          # 1 - 2 zt0
         self.c0 = cp.Parameter(nonneg=True, name="pen_c0")   # sum zt0^2
         self.mu = cp.Parameter(nonneg=True, name="mu")
+        # C3 and C4 budgets (W): parameters too, so one model serves every p_ave
+        self.pk_ave = cp.Parameter(nonneg=True, name="pk_ave")
+        self.pk_max = cp.Parameter(nonneg=True, name="pk_max")
         term1, z1_cons, _ = bounds.z1_cvx_epigraph(zt, pt, self.one_plus_a, self.b,
                                                    self.k1, self.k2)   # Term I (Lemma 1)
         term2_ub = self.a0 + cp.multiply(self.gx, zt) + cp.multiply(self.gy, pt)  # f1_ub
         asr = scale * cp.sum(term1 - term2_ub, axis=0)        # (K,) bps/Hz
         cons = z1_cons + [
             asr >= t,                                           # (24a), all k
-            (cp.sum(pt, axis=0) / N <= params.pk_ave if params.c3_mode == "per-user"
-             else cp.sum(pt) / N <= params.pk_ave),             # (22b): C3
-            pt <= params.pk_max * zt,                           # C4 with pt = p_k zt
+            (cp.sum(pt, axis=0) / N <= self.pk_ave if params.c3_mode == "per-user"
+             else cp.sum(pt) / N <= self.pk_ave),               # (22b): C3
+            pt <= self.pk_max * zt,                             # C4 with pt = p_k zt
             cp.sum(zt, axis=1) <= 1.0,                          # C2
             zt <= 1.0,                                          # (22e)
             cp.sum(cp.multiply(self.w, zt)) + self.c0 <= eta,   # (25b)
@@ -199,7 +203,13 @@ class P1Model:
         self.problem = cp.Problem(cp.Maximize(t - self.mu * eta / N), cons)
         self.zt, self.pt, self.t, self.eta = zt, pt, t, eta
         self.asr = asr
+        self.set_budgets(params)
         self.set_coefficients(coef)
+
+    def set_budgets(self, params: Params) -> None:
+        """Load the C3 and C4 budgets ``pk_ave``, ``pk_max`` (W) of ``params``."""
+        self.pk_ave.value = float(params.pk_ave)
+        self.pk_max.value = float(params.pk_max)
 
     def set_coefficients(self, coef: dict) -> None:
         """Load the constants ``B``, ``C``, ``D`` of :func:`p1_coefficients`.
@@ -234,21 +244,28 @@ class P1Model:
         return {"zt": self.zt, "pt": self.pt, "t": self.t, "eta": self.eta}
 
 
-#: One compiled (P1.2) per process and shape (see :class:`P1Model`), at most 8.
+#: One compiled (P1.2) per process, shape and reading of C3 (see :class:`P1Model`),
+#: at most 8, the least recently used dropped first.  The budgets are parameters,
+#: so the results chapter's full sweeps need 7 models, not 11, and its two workers
+#: compile about 13 times instead of 27 (counted on the job order of ``run_many``
+#: with ``pk_ave`` and ``pk_max`` in the key, and without); each compile takes
+#: about 0.8 s at N = 100, K = 5.
 _MODELS: dict = {}
 
 
 def p1_model_for(coef: dict, params: Params) -> P1Model:
-    """The process's (P1.2) model for this shape and C3/C4 data, loaded with ``coef``."""
+    """The process's (P1.2) model for this shape and reading of C3, loaded with ``coef``."""
     N, K = coef["B"].shape
-    key = (N, K, params.c3_mode, float(params.pk_ave), float(params.pk_max))
-    model = _MODELS.get(key)
+    key = (N, K, params.c3_mode)
+    model = _MODELS.pop(key, None)
     if model is None:
         if len(_MODELS) >= 8:
             _MODELS.pop(next(iter(_MODELS)))
-        model = _MODELS[key] = P1Model(coef, params)
+        model = P1Model(coef, params)
     else:
+        model.set_budgets(params)
         model.set_coefficients(coef)
+    _MODELS[key] = model            # most recently used last
     return model
 
 
