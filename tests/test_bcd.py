@@ -111,3 +111,23 @@ def test_solve_problem_solves_and_times():
     info = solver.solve_problem(prob)
     assert info.ok and info.attempt == "clarabel" and info.solver_s >= 0
     assert np.allclose(x.value, 1.0, atol=1e-6)
+
+
+def test_threaded_round_matches_the_serial_one_and_keeps_the_warning_filters():
+    """MSEE-MI's parallel round (threads) gives the serial round's design, bit for bit.
+
+    The real blocks on a small setup (N = 25, K = 2); the process's warning
+    filters are the same after the threaded run as before it.
+    """
+    import warnings
+    before = list(warnings.filters)
+    out = {}
+    for n_jobs in (1, 2):
+        d, hist, recs = bcd.run_max_improvement(D0, P, UE, ("p1", "p2", "p3", "p4"),
+                                                n_jobs=n_jobs, max_iter=3)
+        out[n_jobs] = (d, hist, [r["block"] for r in recs])
+    assert warnings.filters == before
+    (d1, h1, b1), (d2, h2, b2) = out[1], out[2]
+    assert h1 == h2 and b1 == b2 and h1[-1] > h1[0]
+    for name in ("q", "v", "zeta", "pk", "pu", "pb"):
+        np.testing.assert_array_equal(getattr(d1, name), getattr(d2, name))

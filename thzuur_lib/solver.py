@@ -11,7 +11,11 @@
 3. SCS (installed with cvxpy), a first-order conic solver
    (``max_iters=5000, eps_abs=eps_rel=1e-6``: a rescue, not a precise answer).
 
-Every Clarabel attempt uses the settings :data:`CLARABEL_BASE`: the
+Every Clarabel attempt goes through :data:`CLARABEL`, an instance of
+:class:`Clarabel`: cvxpy's Clarabel interface with a faster reordering of a
+parametrised model's rows (same problem data; (P1.2) compiles in 0.03 s
+instead of 0.85 s on the default setup).  Every Clarabel attempt uses the
+settings :data:`CLARABEL_BASE`: the
 ``faer`` sparse LDL factorisation on one thread instead of the default
 ``qdldl``.  Measured on the default setup (N = 100, K = 5): one (P1.2) solve
 0.085 s against 0.11 to 0.17 s, same 40 interior-point iterations and the
@@ -37,15 +41,110 @@ import warnings
 from dataclasses import dataclass, field
 
 import cvxpy as cp
+import numpy as np
+import scipy.sparse as sp
+from cvxpy.constraints import SOC, ExpCone, NonNeg, Zero
+from cvxpy.reductions.dcp2cone.cone_matrix_stuffing import ParamConeProg
+from cvxpy.reductions.solvers.conic_solvers.clarabel_conif import CLARABEL as _CvxpyClarabel
+from cvxpy.reductions.solvers.conic_solvers.conic_solver import ConicSolver
 
-__all__ = ["SolveInfo", "solve_problem", "ATTEMPTS", "CLARABEL_BASE", "quiet_inaccurate"]
+__all__ = ["SolveInfo", "solve_problem", "ATTEMPTS", "CLARABEL_BASE", "quiet_inaccurate",
+           "Clarabel", "CLARABEL"]
+
+
+def _block_destinations(constr, exp_cone_order):
+    """``(dest, sign)`` of one constraint's rows in cvxpy's cone layout, or ``None``.
+
+    cvxpy reorders the rows of each cone constraint (a SOC's ``t`` before its
+    ``X``, an exponential cone's three arguments interleaved) with a matrix
+    built from :meth:`ConicSolver.get_spacing_matrix`; every such matrix has a
+    single 1 per column, so it is the permutation ``row = dest[col]``, which is
+    read off the very matrices cvxpy builds.  Zero rows are negated.
+    """
+    h = sum(arg.size for arg in constr.args)
+    if type(constr) is Zero:
+        return np.arange(h), -1.0
+    if type(constr) is NonNeg:
+        return np.arange(h), 1.0
+    if type(constr) is SOC and constr.axis == 0:
+        x_dim = constr.args[1].shape[0] if constr.args[1].shape else 1
+        nb = constr.args[0].size
+        mat = sp.hstack([
+            ConicSolver.get_spacing_matrix((h, nb), x_dim, 1, nb, 0),
+            ConicSolver.get_spacing_matrix((h, constr.args[1].size), 1, x_dim, nb, 1)])
+    elif type(constr) is ExpCone:
+        mat = sp.hstack([ConicSolver.get_spacing_matrix((h, arg.size), len(exp_cone_order) - 1,
+                                                        1, arg.size, exp_cone_order[i])
+                         for i, arg in enumerate(constr.args)])
+    else:
+        return None
+    mat = sp.coo_array(mat)
+    if mat.shape != (h, h) or mat.nnz != h or np.any(mat.data != 1.0):
+        return None
+    dest = np.empty(h, dtype=np.int64)
+    dest[mat.col] = mat.row
+    return dest, 1.0
+
+
+class Clarabel(_CvxpyClarabel):
+    """cvxpy's Clarabel interface with a faster ``format_constraints`` for DPP models.
+
+    Compiling a parametrised (DPP) model, cvxpy reorders the rows of its
+    parameter tensor with a sparse product whose cost grows with (number of
+    variables + 1) x (number of parameter entries + 1), not with the tensor's
+    nonzeros: 0.75 s of the 0.85 s that (P1.2) took to compile on the default
+    setup (N = 100, K = 5), and 3.5 s of 4.6 s for a DPP (P4.5).  The
+    reordering is a signed row permutation (see :func:`_block_destinations`),
+    which this class applies to the tensor's nonzeros directly.  The problem
+    data handed to Clarabel are the same, entry for entry
+    (``tests/test_solver_format.py`` compares them for every block's model);
+    constraint types other than zero, nonnegative, SOC and exponential cones,
+    and models without parameters, go through cvxpy's own code.  It is
+    registered under its own name, as cvxpy requires for a custom solver.
+    """
+
+    def name(self):
+        return "CLARABEL_THZUUR"
+
+    @classmethod
+    def format_constraints(cls, problem, exp_cone_order):
+        A = problem.A
+        if A.shape[1] == 1:          # no parameters: cvxpy's product is cheap
+            return super().format_constraints(problem, exp_cone_order)
+        parts = [_block_destinations(c, exp_cone_order) for c in problem.constraints]
+        if not parts or any(x is None for x in parts):
+            return super().format_constraints(problem, exp_cone_order)
+        dest, sign, offset = [], [], 0
+        for d, sg in parts:
+            dest.append(d + offset)
+            sign.append(np.full(d.size, sg))
+            offset += d.size
+        dest, sign = np.concatenate(dest), np.concatenate(sign)
+        m = offset
+        if A.shape[0] != m * (problem.x.size + 1):
+            return super().format_constraints(problem, exp_cone_order)
+        coo = A.tocoo()
+        r = coo.row.astype(np.int64)
+        i = r % m
+        restructured = type(coo)((coo.data * sign[i], (dest[i] + (r - i), coo.col.astype(np.int64))),
+                                 shape=A.shape)
+        return ParamConeProg(
+            problem.q, problem.x, restructured, problem.variables, problem.var_id_to_col,
+            problem.constraints, problem.parameters, problem.param_id_to_col, P=problem.P,
+            formatted=True, lower_bounds=problem.lower_bounds,
+            upper_bounds=problem.upper_bounds, lb_tensor=problem.lb_tensor,
+            ub_tensor=problem.ub_tensor, dir_cones=problem.dir_cones)
+
+
+#: The solver instance every Clarabel attempt uses.
+CLARABEL = Clarabel()
 
 #: Settings shared by every Clarabel attempt (see the module docstring).
 CLARABEL_BASE = {"direct_solve_method": "faer", "max_threads": 1}
 
 ATTEMPTS = (
-    ("clarabel", cp.CLARABEL, {**CLARABEL_BASE}),
-    ("clarabel-robust", cp.CLARABEL, {**CLARABEL_BASE, "max_iter": 400,
+    ("clarabel", CLARABEL, {**CLARABEL_BASE}),
+    ("clarabel-robust", CLARABEL, {**CLARABEL_BASE, "max_iter": 400,
                                        "static_regularization_constant": 1e-7,
                                        "tol_gap_abs": 1e-7, "tol_gap_rel": 1e-7, "tol_feas": 1e-7}),
     ("scs", cp.SCS, {"max_iters": 5000, "eps_abs": 1e-6, "eps_rel": 1e-6}),
@@ -122,7 +221,7 @@ def solve_problem(prob: cp.Problem, attempts=ATTEMPTS, accept=None) -> SolveInfo
     info = SolveInfo()
     t0 = time.perf_counter()
     for name, solver, opts in attempts:
-        if solver not in _installed():
+        if isinstance(solver, str) and solver not in _installed():
             info.log.append(f"{name}: not installed")
             continue
         t_attempt = time.perf_counter()

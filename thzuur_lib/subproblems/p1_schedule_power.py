@@ -86,7 +86,7 @@ MU_RESTART = 1e-3
 #: robust Clarabel.  No SCS: on random drops it was reached at the first solve of
 #: some visits and took about 3 s each (seed 9, MSEE-Seq: 4 of 14 visits); a failed
 #: solve now raises the penalty once instead (see solve_p1).
-P1_ATTEMPTS = (("clarabel-gap1e-6", cp.CLARABEL, {**_solver.CLARABEL_BASE,
+P1_ATTEMPTS = (("clarabel-gap1e-6", _solver.CLARABEL, {**_solver.CLARABEL_BASE,
                                                    "tol_gap_abs": 1e-6, "tol_gap_rel": 1e-6}),
                _solver.ATTEMPTS[1])
 
@@ -248,8 +248,9 @@ class P1Model:
 #: at most 8, the least recently used dropped first.  The budgets are parameters,
 #: so the results chapter's full sweeps need 7 models, not 11, and its two workers
 #: compile about 13 times instead of 27 (counted on the job order of ``run_many``
-#: with ``pk_ave`` and ``pk_max`` in the key, and without); each compile takes
-#: about 0.8 s at N = 100, K = 5.
+#: with ``pk_ave`` and ``pk_max`` in the key, and without).  A compile takes about
+#: 0.03 s at N = 100, K = 5 through :data:`thzuur_lib.solver.CLARABEL` (0.85 s
+#: through cvxpy's own interface).
 _MODELS: dict = {}
 
 

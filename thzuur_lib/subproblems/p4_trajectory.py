@@ -58,10 +58,10 @@ exponential-cone model can land on a worse point.  The trust region keeps
 each step where the model is accurate and gives a rejection mechanism.
 
 Only the scheduled pairs (``zeta_k[n] > 0``, ``p_k[n] > 0``, ``p_u[n] > 0``)
-enter the rate, so the slacks ``r, s, u`` have one entry per pair.  The model
-can be built DPP (``dpp=True``), but on the default setup that compile takes
-about 11 s against 0.2 s for a plain rebuild, so by default every round
-rebuilds it with constants.  The affine bounds' coefficients are read off the
+enter the rate, so the slacks ``r, s, u`` have one entry per pair.  Every
+round rebuilds the model with constants (``dpp=True`` compiles it once; see
+:func:`build_p45_model`), which also gives the non-positive pairs weight 0
+(departure 3).  The affine bounds' coefficients are read off the
 :mod:`~thzuur_lib.bounds` functions
 (:func:`~thzuur_lib.subproblems.common.affine_coefficients`): no formula is
 written twice.
@@ -103,7 +103,7 @@ __all__ = ["solve_p4", "build_p45_model", "P45Model", "exact_ratio", "P4_ATTEMPT
 #: ``AlmostSolved``, gap about 5e-7), and the library's chain then spent 30 to 50 s a
 #: round in robust Clarabel and SCS.  SCS is left out: where it was reached (seed 3,
 #: MSEE-MI) it took about 7 s for a round whose answer the acceptance rule rejected.
-P4_ATTEMPTS = (("clarabel-gap1e-6", cp.CLARABEL, {**_solver.CLARABEL_BASE,
+P4_ATTEMPTS = (("clarabel-gap1e-6", _solver.CLARABEL, {**_solver.CLARABEL_BASE,
                                                    "tol_gap_abs": 1e-6, "tol_gap_rel": 1e-6}),
                _solver.ATTEMPTS[1])
 
@@ -257,9 +257,9 @@ def build_p45_model(design: Design, params: Params, ue: np.ndarray,
         ``True``: the expansion point, ``lambda`` and ``Delta`` are ``cp.Parameter``
         objects and the problem is compiled once (``is_dpp()`` holds).  ``False``
         (default): :meth:`P45Model.set_point` rebuilds the problem with constants.
-        Measured on the default setup (N = 100, K = 5): the DPP compile takes
-        about 11 s, a plain rebuild and compile about 0.2 s per round, so for the
-        10 to 15 rounds of a block the rebuild is faster.
+        Default setup: the DPP compile takes about 0.15 s through
+        :data:`thzuur_lib.solver.CLARABEL` (4 s through cvxpy's own interface), a
+        plain rebuild about 0.05 s per round; a visit has 1 to 8 rounds.
 
     Returns
     -------
