@@ -5,6 +5,8 @@ Every run goes through the run cache of :mod:`thzuur_lib.reproduce`; see
 """
 from __future__ import annotations
 
+import time
+
 import numpy as np
 
 from .. import schemes as _schemes
@@ -62,12 +64,19 @@ class OptimisationPanel(_ControlsMixin):
         Number of scheme runs actually computed (cache misses).
     progress_trace : list of (int, int, str)
         ``(value, max, text)`` of the bar at each step of the last :meth:`run`.
+    setup_s : float
+        Time the constructor spent importing the solver stack (cvxpy and the
+        blocks), s: about 1 s the first time in a kernel, about 0 after.  It is
+        paid when the panel appears instead of at the first click of Run.
     """
 
     _extra_keys = ("scheme",)
 
     def __init__(self, params: Params | None = None, scheme: str = "initial", drop="paper",
                  build_widget: bool = True, cache_dir=None):
+        t0 = time.perf_counter()
+        from .. import subproblems  # noqa: F401  (imports cvxpy; see ``setup_s``)
+        self.setup_s = time.perf_counter() - t0
         self._init_values(params, drop)
         if scheme not in _schemes.SCHEMES:
             raise ValueError(f"unknown scheme {scheme!r}; choose one of {', '.join(_schemes.SCHEMES)}")
