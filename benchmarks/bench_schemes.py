@@ -63,9 +63,9 @@ for drop in spec["drops"]:
         wall = time.perf_counter() - t0
         solves = count["n"]
         if solves == 0 and res.records:
-            # the blocks ran in worker processes (the reference code's MSEE-MI may use
-            # two processes; the current one uses threads, which the counter sees), which
-            # the counter above does not see: count the solves the records report instead
+            # the blocks ran in worker processes, which the counter above does not see
+            # (the reference code's MSEE-MI; the current code's threads are counted):
+            # count the solves the records report instead
             solves = sum(int(st.get("info", {}).get("iterations") or 0)
                          for r in res.records for st in r.get("steps", []))
         out.append({"drop": drop, "scheme": name, "wall_s": wall, "solves": solves,

@@ -14,7 +14,7 @@
 Every Clarabel attempt goes through :data:`CLARABEL`, an instance of
 :class:`Clarabel`: cvxpy's Clarabel interface with a faster reordering of a
 parametrised model's rows (same problem data; (P1.2) compiles in 0.03 s
-instead of 0.85 s on the default setup).  Every Clarabel attempt uses the
+instead of 0.3 to 1.0 s on the default setup).  Every Clarabel attempt uses the
 settings :data:`CLARABEL_BASE`: the
 ``faer`` sparse LDL factorisation on one thread instead of the default
 ``qdldl``.  Measured on the default setup (N = 100, K = 5): one (P1.2) solve

@@ -149,7 +149,7 @@ class P1Model:
     with the same ``(N, K)`` and reading of C3 (the budgets are parameters too);
     :func:`p1_model_for` keeps one per
     process, so cvxpy compiles (P1.2) once per process and shape instead of
-    once per visit (about 0.3 s each on the default setup).
+    once per visit.
 
     Attributes
     ----------
@@ -247,10 +247,10 @@ class P1Model:
 #: One compiled (P1.2) per process, shape and reading of C3 (see :class:`P1Model`),
 #: at most 8, the least recently used dropped first.  The budgets are parameters,
 #: so the results chapter's full sweeps need 7 models, not 11, and its two workers
-#: compile about 13 times instead of 27 (counted on the job order of ``run_many``
-#: with ``pk_ave`` and ``pk_max`` in the key, and without).  A compile takes about
-#: 0.03 s at N = 100, K = 5 through :data:`thzuur_lib.solver.CLARABEL` (0.85 s
-#: through cvxpy's own interface).
+#: compile about 13 times instead of 27 (a simulation of ``run_many``'s job order,
+#: jobs dealt alternately, with ``pk_ave`` and ``pk_max`` in the key and without).
+#: A compile takes about 0.03 s at N = 100, K = 5 through
+#: :data:`thzuur_lib.solver.CLARABEL` (0.3 to 1.0 s through cvxpy's own interface).
 _MODELS: dict = {}
 
 
