@@ -4,13 +4,16 @@
 parametrised model's rows (a sparse product) by the equivalent signed row
 permutation.  These tests compile every block's model both ways and compare
 the problem data entry for entry, and check that the fast path is the one
-taken for the parametrised models.
+taken for every block's model, parametrised or not.
 """
 from __future__ import annotations
 
 import cvxpy as cp
 import numpy as np
 import pytest
+from cvxpy.reductions.solvers.conic_solvers.conic_solver import ConicSolver
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import thzuur_lib as tl
 from thzuur_lib import solver
@@ -52,20 +55,38 @@ def test_same_problem_data_as_cvxpy(setup, name):
         np.testing.assert_array_equal(a, b)
 
 
-def test_parametrised_models_take_the_fast_path(setup, monkeypatch):
-    """cvxpy's own reordering is not called for a DPP model, and is for a plain one."""
+@pytest.mark.parametrize("name", list(MODELS))
+def test_every_block_model_takes_the_fast_path(setup, monkeypatch, name):
+    """cvxpy's own reordering is called neither for a DPP model nor for a plain one."""
     params, ue, design = setup
     calls = []
-    base = solver.ConicSolver.format_constraints.__func__
+    base = ConicSolver.format_constraints.__func__
 
     def spy(cls, problem, order):
         calls.append(problem.A.shape[1])
         return base(cls, problem, order)
-    monkeypatch.setattr(solver.ConicSolver, "format_constraints", classmethod(spy))
-    MODELS["P1.2 (DPP)"](design, params, ue).get_problem_data(solver.CLARABEL)
+    monkeypatch.setattr(ConicSolver, "format_constraints", classmethod(spy))
+    MODELS[name](design, params, ue).get_problem_data(solver.CLARABEL)
     assert calls == []
-    MODELS["P4.5"](design, params, ue).get_problem_data(solver.CLARABEL)
+
+
+def test_other_cones_fall_back_to_cvxpys_code(monkeypatch):
+    """A power cone is not one the fast path knows, so cvxpy's own code formats it."""
+    calls = []
+    base = ConicSolver.format_constraints.__func__
+
+    def spy(cls, problem, order):
+        calls.append(problem.A.shape[1])
+        return base(cls, problem, order)
+    monkeypatch.setattr(ConicSolver, "format_constraints", classmethod(spy))
+    x = cp.Variable(3, pos=True)
+    prob = cp.Problem(cp.Maximize(cp.sum(x)),
+                      [cp.PowCone3D(x[0], x[1], x[2], 0.3), cp.sum(x) <= 1])
+    stock, _, _ = prob.get_problem_data(cp.CLARABEL)
+    calls.clear()
+    fast, _, _ = prob.get_problem_data(solver.CLARABEL)
     assert calls == [1]
+    np.testing.assert_array_equal(_dense(stock["A"]), _dense(fast["A"]))
 
 
 @pytest.mark.filterwarnings("ignore:Solution may be inaccurate")
@@ -77,3 +98,18 @@ def test_solves_agree_with_cvxpys_clarabel(setup):
         prob.solve(solver=slv, **solver.CLARABEL_BASE)
         values.append((prob.status, prob.value, prob.solver_stats.num_iters))
     assert values[0] == values[1]
+
+
+@settings(max_examples=60, deadline=None)
+@given(spacing=st.integers(0, 4), streak=st.integers(1, 4), num_blocks=st.integers(0, 6),
+       offset=st.integers(0, 4))
+def test_spacing_rows_are_cvxpys_spacing_matrix(spacing, streak, num_blocks, offset):
+    """The rows the fast path computes are those of cvxpy's spacing matrix, column by column."""
+    rows = num_blocks * (streak + spacing) + offset
+    mat = ConicSolver.get_spacing_matrix((rows, num_blocks * streak), spacing, streak,
+                                                num_blocks, offset)
+    coo = mat.tocoo()
+    expected = np.empty(num_blocks * streak, dtype=np.int64)
+    expected[coo.col] = coo.row
+    np.testing.assert_array_equal(solver._spacing_rows(spacing, streak, num_blocks, offset),
+                                  expected)

@@ -42,14 +42,23 @@ from dataclasses import dataclass, field
 
 import cvxpy as cp
 import numpy as np
-import scipy.sparse as sp
 from cvxpy.constraints import SOC, ExpCone, NonNeg, Zero
 from cvxpy.reductions.dcp2cone.cone_matrix_stuffing import ParamConeProg
 from cvxpy.reductions.solvers.conic_solvers.clarabel_conif import CLARABEL as _CvxpyClarabel
-from cvxpy.reductions.solvers.conic_solvers.conic_solver import ConicSolver
 
 __all__ = ["SolveInfo", "solve_problem", "ATTEMPTS", "CLARABEL_BASE", "quiet_inaccurate",
            "Clarabel", "CLARABEL"]
+
+
+def _spacing_rows(spacing: int, streak: int, num_blocks: int, offset: int) -> np.ndarray:
+    """The row of each column of ``ConicSolver.get_spacing_matrix`` (same arguments).
+
+    That matrix has one 1 per column, at these rows; the formula is cvxpy's own,
+    without building the sparse matrix (``tests/test_solver_format.py`` compares
+    the two).
+    """
+    return (np.arange(num_blocks * (streak + spacing)).reshape(num_blocks, streak + spacing)
+            [:, :streak].ravel() + offset)
 
 
 def _block_destinations(constr, exp_cone_order):
@@ -58,8 +67,8 @@ def _block_destinations(constr, exp_cone_order):
     cvxpy reorders the rows of each cone constraint (a SOC's ``t`` before its
     ``X``, an exponential cone's three arguments interleaved) with a matrix
     built from :meth:`ConicSolver.get_spacing_matrix`; every such matrix has a
-    single 1 per column, so it is the permutation ``row = dest[col]``, which is
-    read off the very matrices cvxpy builds.  Zero rows are negated.
+    single 1 per column, so it is the permutation ``row = dest[col]``, which
+    :func:`_spacing_rows` computes with cvxpy's formula.  Zero rows are negated.
     """
     h = sum(arg.size for arg in constr.args)
     if type(constr) is Zero:
@@ -69,25 +78,21 @@ def _block_destinations(constr, exp_cone_order):
     if type(constr) is SOC and constr.axis == 0:
         x_dim = constr.args[1].shape[0] if constr.args[1].shape else 1
         nb = constr.args[0].size
-        mat = sp.hstack([
-            ConicSolver.get_spacing_matrix((h, nb), x_dim, 1, nb, 0),
-            ConicSolver.get_spacing_matrix((h, constr.args[1].size), 1, x_dim, nb, 1)])
+        parts = [_spacing_rows(x_dim, 1, nb, 0),
+                 _spacing_rows(1, x_dim, nb, 1)]
     elif type(constr) is ExpCone:
-        mat = sp.hstack([ConicSolver.get_spacing_matrix((h, arg.size), len(exp_cone_order) - 1,
-                                                        1, arg.size, exp_cone_order[i])
-                         for i, arg in enumerate(constr.args)])
+        parts = [_spacing_rows(len(exp_cone_order) - 1, 1, arg.size, exp_cone_order[i])
+                 for i, arg in enumerate(constr.args)]
     else:
         return None
-    mat = sp.coo_array(mat)
-    if mat.shape != (h, h) or mat.nnz != h or np.any(mat.data != 1.0):
-        return None
-    dest = np.empty(h, dtype=np.int64)
-    dest[mat.col] = mat.row
+    dest = np.concatenate(parts).astype(np.int64)
+    if dest.size != h or np.any(np.bincount(dest, minlength=h) != 1):
+        return None            # not a permutation of the constraint's rows
     return dest, 1.0
 
 
 class Clarabel(_CvxpyClarabel):
-    """cvxpy's Clarabel interface with a faster ``format_constraints`` for DPP models.
+    """cvxpy's Clarabel interface with a faster ``format_constraints``.
 
     Compiling a parametrised (DPP) model, cvxpy reorders the rows of its
     parameter tensor with a sparse product whose cost grows with (number of
@@ -98,9 +103,12 @@ class Clarabel(_CvxpyClarabel):
     which this class applies to the tensor's nonzeros directly.  The problem
     data handed to Clarabel are the same, entry for entry
     (``tests/test_solver_format.py`` compares them for every block's model);
-    constraint types other than zero, nonnegative, SOC and exponential cones,
-    and models without parameters, go through cvxpy's own code.  It is
-    registered under its own name, as cvxpy requires for a custom solver.
+    constraint types other than zero, nonnegative, SOC and exponential cones
+    go through cvxpy's own code.  Models without parameters take the same
+    path: their tensor has a single column, and cvxpy's product still cost
+    about 9 ms per (P4.5) rebuild, 0.23 s of a 7.1 s MSEE-Seq run on the
+    default setup (measured on 792afef).  It is registered under its own
+    name, as cvxpy requires for a custom solver.
     """
 
     def name(self):
@@ -109,8 +117,6 @@ class Clarabel(_CvxpyClarabel):
     @classmethod
     def format_constraints(cls, problem, exp_cone_order):
         A = problem.A
-        if A.shape[1] == 1:          # no parameters: cvxpy's product is cheap
-            return super().format_constraints(problem, exp_cone_order)
         parts = [_block_destinations(c, exp_cone_order) for c in problem.constraints]
         if not parts or any(x is None for x in parts):
             return super().format_constraints(problem, exp_cone_order)
