@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import thzuur_lib as tl
-from thzuur_lib import bcd, blocks, solver
+from thzuur_lib import bcd, solver
 from thzuur_lib.blocks import BlockProposal, apply_block
 
 P = tl.Params().replace(K=2, T=10.0, dt=0.4)  # N = 25 slots

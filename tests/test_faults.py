@@ -22,7 +22,6 @@ from pathlib import Path
 
 import pytest
 
-import thzuur_lib as tl
 from setups import TINY
 from thzuur_lib import reproduce as R
 from thzuur_lib.reproduce import cache as RC
@@ -199,7 +198,7 @@ def test_two_processes_sharing_a_cache_agree_with_one(tmp_path, reference):
     cache = tmp_path / "cache"
     a = _start(tmp_path / "a", cache, sleep=0.05)
     b = _start(tmp_path / "b", cache, sleep=0.05)
-    (oa, ea), (ob, eb) = a.communicate(timeout=120), b.communicate(timeout=120)
+    (_, ea), (_, eb) = a.communicate(timeout=120), b.communicate(timeout=120)
     assert a.returncode == 0 and b.returncode == 0, (ea, eb)
     assert "warning" not in ea + eb
     assert _outputs(tmp_path / "a") == reference

@@ -33,7 +33,6 @@ def test_settings_are_reproducible_and_cover_the_ranges():
     assert ST.draw_setting(4, 17) != sets[17]
     ks, kinds, c3, c13, outside = set(), set(), set(), set(), 0
     for st in sets:
-        ch = st["changes"]
         p = ST.setting_params(st)                         # every draw is a valid Params
         assert 1 <= p.K <= 10 and ST.N_RANGE[0] <= p.N <= ST.N_RANGE[1] and p.N >= p.K
         assert ST.T_RANGE[0] - 1e-9 <= p.T <= ST.T_RANGE[1] + 1e-9

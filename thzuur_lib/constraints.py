@@ -15,7 +15,7 @@ constraint's scale (its right-hand side, or 1 for C1 and C2).
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 

@@ -19,8 +19,6 @@ import tempfile
 import warnings
 from pathlib import Path
 
-import numpy as np
-
 from .. import schemes as _schemes
 from ..geometry import load_ue_file, parse_drop, user_positions
 from ..params import Params

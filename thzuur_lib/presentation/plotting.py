@@ -67,7 +67,7 @@ def plot_geometry(ax, params: Params, ue: np.ndarray, q: np.ndarray | None = Non
     if show_region:
         ax.add_patch(Wedge(qb, params.R2, 0, 360, width=params.R2 - params.R1,
                            facecolor="tab:green", alpha=0.12, edgecolor="none",
-                           label=f"users' annulus $R_1 \\leq r \\leq R_2$"))
+                           label="users' annulus $R_1 \\leq r \\leq R_2$"))
         ax.add_patch(Circle(qb, params.R2, fill=False, ls="--", color="tab:gray",
                             label="permitted region $r \\leq R_2$ (C14)"))
         ax.add_patch(Circle(qb, params.R1, fill=False, ls=":", color="tab:green", lw=0.8))
