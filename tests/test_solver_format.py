@@ -55,30 +55,30 @@ def test_same_problem_data_as_cvxpy(setup, name):
         np.testing.assert_array_equal(a, b)
 
 
+@pytest.fixture
+def stock_format_calls(monkeypatch):
+    """The tensor widths of every call of cvxpy's own ``format_constraints``."""
+    calls = []
+    base = ConicSolver.format_constraints.__func__
+
+    def spy(cls, problem, order):
+        calls.append(problem.A.shape[1])
+        return base(cls, problem, order)
+    monkeypatch.setattr(ConicSolver, "format_constraints", classmethod(spy))
+    return calls
+
+
 @pytest.mark.parametrize("name", list(MODELS))
-def test_every_block_model_takes_the_fast_path(setup, monkeypatch, name):
+def test_every_block_model_takes_the_fast_path(setup, stock_format_calls, name):
     """cvxpy's own reordering is called neither for a DPP model nor for a plain one."""
     params, ue, design = setup
-    calls = []
-    base = ConicSolver.format_constraints.__func__
-
-    def spy(cls, problem, order):
-        calls.append(problem.A.shape[1])
-        return base(cls, problem, order)
-    monkeypatch.setattr(ConicSolver, "format_constraints", classmethod(spy))
     MODELS[name](design, params, ue).get_problem_data(solver.CLARABEL)
-    assert calls == []
+    assert stock_format_calls == []
 
 
-def test_other_cones_fall_back_to_cvxpys_code(monkeypatch):
+def test_other_cones_fall_back_to_cvxpys_code(stock_format_calls):
     """A power cone is not one the fast path knows, so cvxpy's own code formats it."""
-    calls = []
-    base = ConicSolver.format_constraints.__func__
-
-    def spy(cls, problem, order):
-        calls.append(problem.A.shape[1])
-        return base(cls, problem, order)
-    monkeypatch.setattr(ConicSolver, "format_constraints", classmethod(spy))
+    calls = stock_format_calls
     x = cp.Variable(3, pos=True)
     prob = cp.Problem(cp.Maximize(cp.sum(x)),
                       [cp.PowCone3D(x[0], x[1], x[2], 0.3), cp.sum(x) <= 1])
@@ -107,7 +107,7 @@ def test_spacing_rows_are_cvxpys_spacing_matrix(spacing, streak, num_blocks, off
     """The rows the fast path computes are those of cvxpy's spacing matrix, column by column."""
     rows = num_blocks * (streak + spacing) + offset
     mat = ConicSolver.get_spacing_matrix((rows, num_blocks * streak), spacing, streak,
-                                                num_blocks, offset)
+                                         num_blocks, offset)
     coo = mat.tocoo()
     expected = np.empty(num_blocks * streak, dtype=np.int64)
     expected[coo.col] = coo.row

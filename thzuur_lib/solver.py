@@ -14,8 +14,8 @@
 Every Clarabel attempt goes through :data:`CLARABEL`, an instance of
 :class:`Clarabel`: cvxpy's Clarabel interface with a faster reordering of a
 model's rows (same problem data; (P1.2) compiles in 0.03 s instead of 0.3 to
-1.0 s on the default setup, a plain (P4.5) rebuild in 33 ms instead of 39 ms).  Every Clarabel attempt uses the
-settings :data:`CLARABEL_BASE`: the
+1.0 s on the default setup, a plain (P4.5) rebuild in 33 ms instead of
+39 ms).  Every Clarabel attempt uses the settings :data:`CLARABEL_BASE`: the
 ``faer`` sparse LDL factorisation on one thread instead of the default
 ``qdldl``.  Measured on the default setup (N = 100, K = 5): one (P1.2) solve
 0.085 s against 0.11 to 0.17 s, same 40 interior-point iterations and the
