@@ -55,7 +55,12 @@ sphinx:
     repo_links: book/_ext           # repository / launch buttons from THZUUR_REPO_URL
     notebook_downloads: book/_ext   # an .ipynb of each chapter in the download menu
     library_hash: book/_ext         # re-execute every chapter after a change to thzuur_lib
+    prefetch_runs: book/_ext        # the results chapter's runs on the idle core, ahead of it
   config:
+    # book/_ext/prefetch_runs.py: the page whose runs start early, and the pages
+    # during which the background worker waits (they time a run or start processes)
+    prefetch_runs_page: book/results
+    prefetch_runs_alone: [book/algorithms, book/explore]
     nb_execution_raise_on_error: true
     nb_execution_show_tb: true
     bibtex_reference_style: author_year

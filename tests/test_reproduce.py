@@ -202,6 +202,7 @@ def test_reproduce_tiny_writes_every_file(calls, tmp_path):
     s = R.reproduce(out, mode="tiny", progress=False, cache_dir=tmp_path / "cache")
     n_runs = len(calls)
     assert n_runs == s["runs"]["distinct"] == s["runs"]["computed"] == len(R.all_jobs("tiny"))
+    assert sorted(map(repr, R.reproduce_jobs("tiny"))) == sorted(map(repr, R.all_jobs("tiny")))
     for i in range(2, 11):
         assert (out / f"fig{i}.png").stat().st_size > 1000
         rows = list(csv.reader((out / f"fig{i}.csv").open()))

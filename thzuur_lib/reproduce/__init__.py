@@ -18,7 +18,9 @@ one job each:
 ``claims``         the claims of Section IV and their verdicts (checks in
                    ``checks_setup``, ``checks_sweeps``; rules in ``verdicts``)
 ``stress``         every scheme on many random settings (``python -m thzuur_lib stress``)
-``pipeline``       :func:`reproduce`, which ties them together
+``pipeline``       :func:`reproduce`, which ties them together (:func:`reproduce_jobs`:
+                   the jobs it runs)
+``prefetch``       a background worker that runs those jobs ahead during a book build
 =================  ============================================================
 
 The command line (``python -m thzuur_lib reproduce``) is in :mod:`thzuur_lib.cli`.
@@ -32,7 +34,7 @@ from .experiments import (ALL_SCHEMES, C3_READINGS, C3_SUM_FIGURES, FIGURES, MOD
                           figure_runs, get_mode)
 from .figures import (FIGURE_FUNCTIONS, figure_2, figure_3, figure_4, figure_5, figure_6,
                       figure_7, figure_8, figure_9, figure_10)
-from .pipeline import reproduce
+from .pipeline import reproduce, reproduce_jobs
 from .runner import BACKENDS, run_many, scheme_runs
 from .summary import montecarlo_table, summary_numbers
 from .tables import figure_table, write_csv
@@ -46,6 +48,7 @@ __all__ = [
     "figure_2", "figure_3", "figure_4", "figure_5", "figure_6", "figure_7",
     "figure_8", "figure_9", "figure_10", "FIGURE_FUNCTIONS", "figure_table", "write_csv",
     "lowest_flight_power", "C3_READINGS", "C3_SUM_FIGURES", "montecarlo_table",
-    "summary_numbers", "reproduce", "CacheCorruptionWarning", "CLAIMS", "evaluate_claims",
+    "summary_numbers", "reproduce", "reproduce_jobs", "CacheCorruptionWarning", "CLAIMS",
+    "evaluate_claims",
     "claims_table",
 ]

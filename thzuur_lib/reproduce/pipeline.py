@@ -24,7 +24,7 @@ from .runner import run_many
 from .summary import montecarlo_table, summary_numbers
 from .tables import figure_table, write_csv
 
-__all__ = ["reproduce", "check_figures"]
+__all__ = ["reproduce", "reproduce_jobs", "check_figures"]
 
 
 def check_figures(names) -> list:
@@ -34,6 +34,42 @@ def check_figures(names) -> list:
         if n not in FIGURES and n != "montecarlo":
             raise ValueError(f"unknown figure {n!r}; choose from {', '.join(FIGURES)}, montecarlo")
     return names
+
+
+def _wanted_runs(mode, figures, readings):
+    """What :func:`reproduce` draws: ``(spec, names, with_mc, readings, wanted)``.
+
+    ``wanted`` maps ``(reading of C3, figure name)`` to that figure's
+    ``[(labels, Job), ...]``; the default setup's runs (Fig. 4) are always in it.
+    """
+    spec = get_mode(mode)
+    names = check_figures(list(FIGURES) + ["montecarlo"] if figures is None else figures)
+    with_mc = "montecarlo" in names
+    names = [n for n in names if n != "montecarlo"]
+    for c3 in readings:
+        if c3 not in C3_READINGS:
+            raise ValueError(f"unknown reading of C3 {c3!r}; choose from {', '.join(C3_READINGS)}")
+    readings = ["per-user", *[c for c in dict.fromkeys(readings) if c != "per-user"]]
+    wanted = {("per-user", n): figure_runs(n, spec.name) for n in names}
+    if with_mc:
+        wanted[("per-user", "montecarlo")] = figure_runs("montecarlo", spec.name)
+    for c3 in readings:  # the summary reads the default setup from fig4's runs
+        sum_names = names if c3 == "per-user" else [n for n in names if n in C3_SUM_FIGURES]
+        for n in dict.fromkeys([*sum_names, "fig4"]):
+            wanted.setdefault((c3, n), figure_runs(n, spec.name, c3_mode=c3))
+    return spec, names, with_mc, readings, wanted
+
+
+def reproduce_jobs(mode: str | None = None, figures: Sequence[str] | None = None,
+                   readings: Sequence[str] = C3_READINGS) -> list:
+    """The distinct :class:`~thzuur_lib.reproduce.experiments.Job` list that
+    :func:`reproduce` runs with the same arguments, in its order.
+
+    :mod:`~thzuur_lib.reproduce.prefetch` runs these ahead while a book build
+    executes other chapters.
+    """
+    wanted = _wanted_runs(mode, figures, readings)[4]
+    return list(dict.fromkeys(job for runs in wanted.values() for _, job in runs))
 
 
 def reproduce(out_dir, mode: str | None = None, n_jobs: int = 1, backend: str = "loky",
@@ -54,25 +90,11 @@ def reproduce(out_dir, mode: str | None = None, n_jobs: int = 1, backend: str = 
     (also holding the list of files written).
     """
     t0 = time.perf_counter()
-    spec = get_mode(mode)
-    names = check_figures(list(FIGURES) + ["montecarlo"] if figures is None else figures)
-    with_mc = "montecarlo" in names
-    names = [n for n in names if n != "montecarlo"]
     out = Path(out_dir)
     if out.exists() and not out.is_dir():
         raise ValueError(f"--out {out} exists and is not a directory")
+    spec, names, with_mc, readings, wanted = _wanted_runs(mode, figures, readings)
     out.mkdir(parents=True, exist_ok=True)
-    for c3 in readings:
-        if c3 not in C3_READINGS:
-            raise ValueError(f"unknown reading of C3 {c3!r}; choose from {', '.join(C3_READINGS)}")
-    readings = ["per-user", *[c for c in dict.fromkeys(readings) if c != "per-user"]]
-    wanted = {("per-user", n): figure_runs(n, spec.name) for n in names}
-    if with_mc:
-        wanted[("per-user", "montecarlo")] = figure_runs("montecarlo", spec.name)
-    for c3 in readings:  # the summary reads the default setup from fig4's runs
-        sum_names = names if c3 == "per-user" else [n for n in names if n in C3_SUM_FIGURES]
-        for n in dict.fromkeys([*sum_names, "fig4"]):
-            wanted.setdefault((c3, n), figure_runs(n, spec.name, c3_mode=c3))
     jobs = list(dict.fromkeys(job for runs in wanted.values() for _, job in runs))
     res = run_many(jobs, n_jobs=n_jobs, backend=backend, scheduler=scheduler,
                    progress=progress, cache_dir=cache_dir)
