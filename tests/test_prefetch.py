@@ -77,6 +77,21 @@ def test_worker_pauses_between_runs_resumes_and_stops(tmp_path):
     assert {r["key"] for r in report["ran"]} == cached
 
 
+def test_kill_ends_the_worker_and_leaves_the_cache_whole(tmp_path):
+    jobs = R.reproduce_jobs("tiny", FIGS)
+    p = pf.Prefetcher(mode="tiny", figures=FIGS, cache_dir=tmp_path)
+    p.start()
+    deadline = time.monotonic() + 60
+    while len(p.ran) < 7 and time.monotonic() < deadline:   # past the instant initial runs
+        time.sleep(0.05)
+    p.kill()
+    assert p.state == "finished" and p.exit_code != 0
+    n = _cached(jobs, tmp_path)               # every entry reads back whole (checksums)
+    assert n >= 7 and len(list(tmp_path.glob("*/*.json"))) == n
+    p.stop()                                   # nothing left to stop
+    assert p.state == "finished"
+
+
 def test_a_run_made_ahead_is_the_chapters_run(tmp_path):
     job = next(j for j in R.reproduce_jobs("tiny", FIGS) if j.scheme == "msee-ftrj")
     p = pf.Prefetcher(mode="tiny", figures=FIGS, cache_dir=tmp_path / "ahead")

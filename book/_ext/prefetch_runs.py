@@ -66,12 +66,18 @@ def _source_read(app, docname: str, source: list) -> None:
     if pre is None or pre.state == "finished":
         return
     what = action(docname, app.config.prefetch_runs_page, app.config.prefetch_runs_alone)
-    if what == "run":
-        pre.resume()
-    elif what == "pause":
-        pre.pause()
-    else:
-        _stop(app, pre)
+    try:
+        if what == "run":
+            pre.resume()
+        elif what == "pause":
+            pre.pause()
+        else:
+            _stop(app, pre)
+    except Exception as exc:  # the worker only saves time: the build goes on without it
+        logger.info(f"prefetch_runs: worker given up at {docname} ({type(exc).__name__}: {exc}); "
+                    "the results chapter runs what is missing")
+        pre.kill()
+        app._thzuur_prefetch = None
 
 
 def _stop(app, pre) -> None:
@@ -89,7 +95,10 @@ def _stop(app, pre) -> None:
 def _finished(app, exc) -> None:
     pre = getattr(app, "_thzuur_prefetch", None)
     if pre is not None and pre.state != "finished":
-        pre.stop()
+        try:
+            pre.stop()
+        except Exception:
+            pre.kill()
 
 
 def setup(app):

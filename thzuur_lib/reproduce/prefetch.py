@@ -245,6 +245,15 @@ class Prefetcher:
             self.state = "finished"
         return self.report()
 
+    def kill(self) -> None:
+        """End the worker at once (its run in progress is lost; the cache stays whole)."""
+        if self._proc is not None and self._proc.poll() is None:
+            self._proc.kill()
+            self._proc.wait()
+        if self._proc is not None:
+            self.exit_code = self._proc.returncode
+        self.state = "finished"
+
     def report(self) -> dict:
         """What the worker ran: ``ran`` (one dict per run), ``n_runs``, ``run_s``
         (sum of their times, s), ``paused_s``, ``events`` and ``exit_code``."""
