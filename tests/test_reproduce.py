@@ -317,3 +317,19 @@ def test_second_reading_of_c3_is_cheap_and_only_for_its_figures():
         R.figure_runs("fig7", "full", c3_mode="sum")
     with pytest.raises(ValueError, match="c3_mode must be"):
         R.figure_runs("fig2", "full", c3_mode="bogus")
+
+
+def test_failed_constraints_leave_out_what_a_scheme_drops_by_design():
+    """MASR-Seq leaves C9 out by design: its C9 failure is reported apart, with the setting."""
+    from thzuur_lib.reproduce import pipeline, results as rs
+    viol = {f"C{i}": {"holds": True, "violation": 0.0, "unit": ""} for i in range(1, 15)}
+    viol["C9"] = {"holds": False, "violation": 13.68, "unit": "W"}
+    base = tl.Params()
+    run = {"scheme": "masr-seq", "drop": "paper", "violations": viol,
+           "params": base.replace(P_lim=145.0).to_dict(derived=False)}
+    assert rs.failed(run) == {} and rs.failed(run, dropped=True) == {"C9": (13.68, "W")}
+    assert pipeline._failure_label(run, base, dropped=True) == \
+        "masr-seq drop=paper P_lim=145: C9 by 13.7 W"
+    other = dict(run, scheme="msee-seq")
+    assert rs.failed(other) == {"C9": (13.68, "W")} and rs.failed(other, dropped=True) == {}
+    assert pipeline._failure_label(other, base) == "msee-seq drop=paper P_lim=145: C9 by 13.7 W"

@@ -20,6 +20,7 @@ from .cache import jsonable, source_hash
 from .claims import evaluate_claims
 from .experiments import C3_READINGS, C3_SUM_FIGURES, FIGURES, figure_runs, get_mode
 from .figures import FIGURE_FUNCTIONS
+from . import results as rs
 from .runner import run_many
 from .summary import montecarlo_table, summary_numbers
 from .tables import figure_table, write_csv
@@ -58,6 +59,20 @@ def _wanted_runs(mode, figures, readings):
         for n in dict.fromkeys([*sum_names, "fig4"]):
             wanted.setdefault((c3, n), figure_runs(n, spec.name, c3_mode=c3))
     return spec, names, with_mc, readings, wanted
+
+
+#: The parameters a sweep changes, named in a run's label when they differ from the mode's.
+_SWEPT = ("T", "a_f", "P_lim", "pk_ave", "c3_mode")
+
+
+def _failure_label(r: dict, base, dropped: bool = False) -> str:
+    """``"masr-seq drop=paper P_lim=145: C9 by 13.7 W"``: a run and the constraints it fails."""
+    setting = [f"{k}={rs.param(r, k):g}" if isinstance(rs.param(r, k), float)
+               else f"{k}={rs.param(r, k)}"
+               for k in _SWEPT if rs.param(r, k) != getattr(base, k)]
+    fails = ", ".join(f"{c} by {v:.3g} {unit}".rstrip()
+                      for c, (v, unit) in rs.failed(r, dropped=dropped).items())
+    return " ".join([r["scheme"], f"drop={r.get('drop')}", *setting]) + f": {fails}"
 
 
 def reproduce_jobs(mode: str | None = None, figures: Sequence[str] | None = None,
@@ -136,9 +151,12 @@ def reproduce(out_dir, mode: str | None = None, n_jobs: int = 1, backend: str = 
     summary["montecarlo"] = mc
     summary["mode_spec"] = {k: (list(v) if isinstance(v, tuple) else v)
                             for k, v in dataclasses.asdict(spec).items()}
+    base = spec.base_params()
     summary["runs"] = {"distinct": len(jobs), "cache_hits": hits, "computed": len(jobs) - hits,
-                       "infeasible": sorted({f"{r['scheme']} drop={r.get('drop')}"
-                                             for r in res if not r["feasible"]})}
+                       "infeasible": sorted({_failure_label(r, base)
+                                             for r in res if rs.failed(r)}),
+                       "dropped_by_design": sorted({_failure_label(r, base, dropped=True)
+                                                    for r in res if rs.failed(r, dropped=True)})}
     summary["library"] = {"version": __version__, "source_hash": source_hash()}
     summary["backend"] = {"name": backend, "n_jobs": n_jobs,
                           "scheduler": None if scheduler is None else str(scheduler)}

@@ -14,7 +14,7 @@ from ..design import Design
 from ..params import Params
 from .experiments import ALL_SCHEMES
 
-__all__ = ["msee", "masr", "afpc", "afpcr", "feasible", "wall_s", "history", "iterations",
+__all__ = ["msee", "masr", "afpc", "afpcr", "feasible", "failed", "DROPPED_BY_DESIGN", "wall_s", "history", "iterations",
            "records", "record_series", "params", "param", "users", "design", "design_array",
            "design_meta", "speeds", "slot_times", "by_scheme", "order", "default_setup",
            "sweep", "RunView"]
@@ -49,6 +49,25 @@ def afpcr(r: dict) -> float:
 def feasible(r: dict) -> bool:
     """Whether the returned design passes C1 to C14."""
     return bool(r["feasible"])
+
+
+#: Constraints a scheme leaves out by design: MASR-Seq, the paper's third
+#: benchmark, maximises the MASR without the flight-power limit C9.
+DROPPED_BY_DESIGN = {"masr-seq": ("C9",)}
+
+
+def failed(r: dict, dropped: bool = False) -> dict:
+    """The constraints the returned design fails, ``{name: (violation, unit)}``.
+
+    Those the scheme leaves out by design (:data:`DROPPED_BY_DESIGN`) are
+    left out, or, with ``dropped=True``, are the only ones returned.
+    """
+    out = {}
+    mine = DROPPED_BY_DESIGN.get(r["scheme"], ())
+    for name, c in r.get("violations", {}).items():
+        if not c["holds"] and (name in mine) == dropped:
+            out[name] = (float(c["violation"]), c.get("unit", ""))
+    return out
 
 
 def wall_s(r: dict) -> float:

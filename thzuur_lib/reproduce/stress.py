@@ -42,6 +42,7 @@ from typing import Sequence
 import numpy as np
 
 from ..params import C3_MODES, C13_MODES, Params
+from .results import DROPPED_BY_DESIGN
 
 __all__ = ["DEFAULT_SCHEMES", "draw_setting", "setting_params", "setting_users", "run_one",
            "stress", "summarise", "format_summary"]
@@ -206,9 +207,10 @@ def run_one(setting: dict, scheme: str) -> dict:
                        traceback=traceback.format_exc(limit=6)[-1500:])
             return _finish(rec, caught, t0)
         try:
-            failed = res.report.failed()
-            if scheme == "masr-seq":  # MASR-Seq ignores the flight-power limit by design
-                failed = [c for c in failed if c != "C9"]
+            # MASR-Seq ignores the flight-power limit C9 by design
+            failed = [c for c in res.report.failed()
+                      if c not in DROPPED_BY_DESIGN.get(scheme, ())]
+            if scheme == "masr-seq":  # its objective is the MASR
                 history = [m0.masr] + [float(r["masr"]) for r in res.records]
             else:
                 history = list(res.msee_history)
