@@ -333,3 +333,23 @@ def test_failed_constraints_leave_out_what_a_scheme_drops_by_design():
     other = dict(run, scheme="msee-seq")
     assert rs.failed(other) == {"C9": (13.68, "W")} and rs.failed(other, dropped=True) == {}
     assert pipeline._failure_label(other, base) == "msee-seq drop=paper P_lim=145: C9 by 13.7 W"
+
+
+def test_summary_lists_infeasible_runs_apart_from_dropped_constraints(tmp_path, monkeypatch):
+    """In reproduce's summary a failed C9 is 'dropped by design' for MASR-Seq and
+    'infeasible' for MSEE-Seq (fake schemes: the initial design, C9 marked failed)."""
+    def run(name):
+        def f(params, ue, progress=False):
+            r = S.run_initial(params, ue)
+            r.scheme = name
+            if name in ("masr-seq", "msee-seq"):
+                r.report.results["C9"] = dataclasses.replace(r.report.results["C9"], holds=False,
+                                                             violation=2.5)
+            return r
+        return f
+    for n in R.ALL_SCHEMES:
+        monkeypatch.setitem(S.SCHEMES, n, run(n))
+    s = R.reproduce(tmp_path / "out", mode="tiny", progress=False, cache_dir=tmp_path / "c",
+                    figures=["fig2"], readings=("per-user",))
+    assert s["runs"]["infeasible"] == ["msee-seq drop=paper: C9 by 2.5 W"]
+    assert s["runs"]["dropped_by_design"] == ["masr-seq drop=paper: C9 by 2.5 W"]

@@ -153,8 +153,11 @@ def reproduce(out_dir, mode: str | None = None, n_jobs: int = 1, backend: str = 
                             for k, v in dataclasses.asdict(spec).items()}
     base = spec.base_params()
     summary["runs"] = {"distinct": len(jobs), "cache_hits": hits, "computed": len(jobs) - hits,
-                       "infeasible": sorted({_failure_label(r, base)
-                                             for r in res if rs.failed(r)}),
+                       # infeasible: every run the checker rejects, unless what it fails is
+                       # only what its scheme leaves out by design
+                       "infeasible": sorted({_failure_label(r, base) for r in res
+                                             if not rs.feasible(r) and (
+                                                 rs.failed(r) or not rs.failed(r, dropped=True))}),
                        "dropped_by_design": sorted({_failure_label(r, base, dropped=True)
                                                     for r in res if rs.failed(r, dropped=True)})}
     summary["library"] = {"version": __version__, "source_hash": source_hash()}
