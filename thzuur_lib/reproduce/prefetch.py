@@ -97,13 +97,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         if cmd == "stop":
             _say("stopped")
             return 0
-        if lookup(job, cache_dir)[2] is not None:   # run meanwhile by a chapter
-            continue
-        t0 = time.perf_counter()
         data = run_cached(job, cache_dir=cache_dir)
+        if data["cache_hit"]:                       # run meanwhile by a chapter
+            continue
         _say("ran " + json.dumps({"scheme": job.scheme, "drop": job.drop,
-                                  "key": data["cache_key"], "wall_s": data["wall_s"],
-                                  "elapsed_s": time.perf_counter() - t0}))
+                                  "key": data["cache_key"], "wall_s": data["wall_s"]}))
     _say("done")
     return 0
 
