@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from hypothesis import given, settings, strategies as st
 
 from thzuur_lib.reproduce import claims as C
 
@@ -214,3 +215,34 @@ def test_table_puts_both_readings_side_by_side():
     assert "C3 per-user" in table and "C3 sum" in table
     assert table.count("\n") == 1 + sum(c.figure == "fig2" for c in C.CLAIMS)
     assert "not run" in C.claims_table(both, "fig7")
+
+
+# ---------------------------------------------------------------- incomplete sweeps
+def test_schemes_are_compared_at_the_sweep_points_they_share():
+    res = good_results()
+    fig7 = [e for e in res["fig7"] if not (e[0]["scheme"] == "msee-ftrj" and e[0]["a_f"] == 0.005)]
+    c = by_id(C.evaluate_claims({"fig7": fig7}))["fig7-joint-top"]
+    assert c["numbers"]["a_f"] == [0.015, 0.025] and c["verdict"] == "holds"
+    # MASR-Seq's lowest point missing: MSEE-MI is compared with it at 200 W only
+    fig10 = [e for e in sweep("fig10", "P_lim", (145.0, 200.0),
+                              lambda s, P: run(1.0, afpc=170.0 if (s == "msee-mi" and P == 145.0)
+                                               else 158.0 if s == "masr-seq" else 126.0, P_lim=P))
+             if not (e[0]["scheme"] == "masr-seq" and e[0]["P_lim"] == 145.0)]
+    c = by_id(C.evaluate_claims({"fig10": fig10}))["fig10-below-masr"]
+    assert c["numbers"]["P_lim_w"] == [200.0] and c["verdict"] == "holds"
+
+
+_ENTRIES = [(fig, i) for fig, ent in good_results().items() for i in range(len(ent))]
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.sets(st.sampled_from(_ENTRIES)))
+def test_claims_on_any_subset_of_the_runs_give_verdicts_or_are_left_out(dropped):
+    full = good_results()
+    res = {fig: [e for i, e in enumerate(ent) if (fig, i) not in dropped]
+           for fig, ent in full.items()}
+    got = C.evaluate_claims({f: e for f, e in res.items() if e}, "per-user")
+    assert {c["verdict"] for c in got} <= set(C.VERDICTS)
+    assert len(got) <= len(C.CLAIMS)
+    if not dropped:
+        assert len(got) == len(C.CLAIMS)

@@ -52,11 +52,13 @@ def joint_top(fig, x):
         if not have(sw, JOINT) or len(sw) <= 2:
             return None
         others = [s for s in sw if s not in JOINT]
-        xs = [px for px, _ in sw["msee-mi"]]
+        xs, at = rs.aligned(sw)
+        if not xs:
+            return None
         margins = []
         for i in range(len(xs)):
-            low = min(rs.msee(sw[s][i][1]) for s in JOINT)
-            high = max(rs.msee(sw[s][i][1]) for s in others)
+            low = min(rs.msee(at[s][i]) for s in JOINT)
+            high = max(rs.msee(at[s][i]) for s in others)
             margins.append(low / high - 1.0)
         n_ok = sum(m > 0 for m in margins)
         v = HOLDS if n_ok == len(xs) else PARTLY if n_ok else FAILS
@@ -172,9 +174,12 @@ def f10_below(res):
     sw = rs.sweep(res, "fig10", "P_lim")
     if "masr-seq" not in sw or not any(s in sw for s in MSEE_OPT):
         return None
-    xs = [x for x, _ in sw["masr-seq"]]
-    gap = {s: max(rs.afpcr(r) - rs.afpcr(m) for (_, r), (_, m) in zip(sw[s], sw["masr-seq"]))
-           for s in MSEE_OPT if s in sw}
+    mine = [s for s in MSEE_OPT if s in sw]
+    xs, at = rs.aligned(sw, ["masr-seq", *mine])
+    if not xs:
+        return None
+    gap = {s: max(rs.afpcr(r) - rs.afpcr(m) for r, m in zip(at[s], at["masr-seq"]))
+           for s in mine}
     ok = {s: w < 0 for s, w in gap.items()}
     v = HOLDS if all(ok.values()) else PARTLY if all(ok.get(s, True) for s in JOINT) else FAILS
     return v, {"P_lim_w": xs, "max_afpcr_minus_masr_seq": {s: rounded(w) for s, w in gap.items()}}, \
@@ -189,10 +194,12 @@ def f10_least(res):
     if not have(sw, JOINT) or len(sw) <= 2:
         return None
     others = [s for s in sw if s not in JOINT]
-    xs = [x for x, _ in sw["msee-mi"]]
+    xs, at = rs.aligned(sw)
+    if not xs:
+        return None
     n_ok = sum(1 for i in range(len(xs))
-               if max(rs.afpcr(sw[s][i][1]) for s in JOINT)
-               <= min(rs.afpcr(sw[s][i][1]) for s in others))
+               if max(rs.afpcr(at[s][i]) for s in JOINT)
+               <= min(rs.afpcr(at[s][i]) for s in others))
     v = HOLDS if n_ok == len(xs) else PARTLY if n_ok else FAILS
     return v, {"P_lim_w": xs, "points_where_joint_lowest": n_ok}, \
         f"MSEE-MI and MSEE-Seq have the lowest AFPCR at {n_ok} of {len(xs)} P_lim values"

@@ -17,7 +17,7 @@ from .experiments import ALL_SCHEMES
 __all__ = ["msee", "masr", "afpc", "afpcr", "feasible", "failed", "DROPPED_BY_DESIGN", "wall_s", "history", "iterations",
            "records", "record_series", "params", "param", "users", "design", "design_array",
            "design_meta", "speeds", "slot_times", "by_scheme", "order", "default_setup",
-           "sweep", "RunView"]
+           "sweep", "aligned", "RunView"]
 
 
 # ------------------------------------------------------------------ one run
@@ -183,3 +183,30 @@ def sweep(results: dict, fig: str, x: str) -> dict:
     for lab, r in results.get(fig, []):
         out.setdefault(lab["scheme"], []).append((float(lab[x]), r))
     return {s: sorted(v, key=lambda t: t[0]) for s, v in out.items()}
+
+
+def aligned(sw: dict, schemes=None) -> tuple:
+    """The sweep points that every one of ``schemes`` has, and each scheme's runs at them.
+
+    A check that compares schemes point by point reads them here, so that a
+    sweep in which some run is missing (a trimmed result set, a run left
+    out) compares runs at the same x, never the i-th run of each curve.
+
+    Parameters
+    ----------
+    sw : dict
+        ``{scheme: [(x, run), ...]}`` as :func:`sweep` returns it.
+    schemes : sequence of str, optional
+        The schemes to align; all of ``sw`` by default.
+
+    Returns
+    -------
+    xs : list of float
+        The common x values, ascending (empty when there is none).
+    runs : dict
+        ``{scheme: [run at each of xs]}``.
+    """
+    schemes = list(sw) if schemes is None else list(schemes)
+    at = {s: dict(sw[s]) for s in schemes}
+    xs = sorted(set.intersection(*(set(m) for m in at.values()))) if at else []
+    return xs, {s: [at[s][x] for x in xs] for s in schemes}
