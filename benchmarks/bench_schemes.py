@@ -45,8 +45,13 @@ sys.path.insert(0, src)
 import cvxpy as cp
 count = {"n": 0}
 _solve = cp.Problem.solve
+gap = spec.get("clarabel_gap")  # route_noise.py: a tighter default gap tolerance for Clarabel
 def counting_solve(self, *a, **k):
     count["n"] += 1
+    s = k.get("solver")
+    if gap is not None and s is not None and "CLARABEL" in (s if isinstance(s, str) else s.name()):
+        k.setdefault("tol_gap_abs", gap)
+        k.setdefault("tol_gap_rel", gap)
     return _solve(self, *a, **k)
 cp.Problem.solve = counting_solve
 import thzuur_lib as tl
@@ -97,9 +102,13 @@ def git(*args, cwd=ROOT) -> str:
                           text=True).stdout.strip()
 
 
-def run_tree(src: Path, schemes: list, drops: list, label: str) -> list:
-    """Run ``schemes`` on ``drops`` with the library found in ``src``; one child process."""
-    spec = json.dumps({"schemes": schemes, "drops": drops})
+def run_tree(src: Path, schemes: list, drops: list, label: str, **extra) -> list:
+    """Run ``schemes`` on ``drops`` with the library found in ``src``; one child process.
+
+    ``extra`` goes into the child's spec (``clarabel_gap=1e-9``: Clarabel's duality-gap
+    tolerances where a solve does not set them, for ``route_noise.py``).
+    """
+    spec = json.dumps({"schemes": schemes, "drops": drops, **extra})
     env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
     print(f"== {label}: {src}", flush=True)
     fd, result_file = tempfile.mkstemp(prefix="thzuur-bench-", suffix=".json")

@@ -179,9 +179,11 @@ def test_exact_ratio_units(small):
     assert math.isclose(pf * p.P_lim, m.afpc, rel_tol=1e-12)
 
 
-def test_pairs_with_no_secrecy_rate_get_weight_zero(small):
+@pytest.mark.parametrize("dpp", [False, True], ids=["rebuilt", "dpp"])
+def test_pairs_with_no_secrecy_rate_get_weight_zero(small, dpp):
     """(.)^+ kept: with a slot whose secrecy rate is negative, the model rate at the
-    expansion point equals the exact ASR (with (.)^+), not the plain sum."""
+    expansion point equals the exact ASR (with (.)^+), not the plain sum; in the DPP
+    model the weights are a parameter."""
     p, ue, d = small
     n_bad = int(np.argmax(d.zeta.sum(axis=1) > 0))       # a scheduled slot
     pb = d.pb.copy()
@@ -195,15 +197,29 @@ def test_pairs_with_no_secrecy_rate_get_weight_zero(small):
     x = rate_bs(dd.zeta, dd.pk, dd.pu, dd.pb, g_ku, g_bu) - rate_relay(dd.zeta, dd.pk, dd.pb,
                                                                       g_ku, g_bu)
     assert x[n_bad].min() < 0                              # the case is what it claims
-    model = build_p45_model(dd, p, ue)
+    model = build_p45_model(dd, p, ue, dpp=dpp)
     sl = _exact_slacks(model, dd.q, dd.v, p, ue)
-    assert model.par["pair_on"].sum() == len(model.pairs) - 1
+    on = model.par["pair_on"]
+    assert np.sum(on.value if dpp else on) == len(model.pairs) - 1
     var = model.variables
     var["q"].value, var["r"].value, var["s"].value = dd.q, sl["r"], sl["s"]
     var["w"].value, var["u"].value = sl["w"], sl["u"]
     np.testing.assert_allclose(var["rate"].value, evaluate(dd, p, ue).asr, rtol=1e-9,
                                atol=1e-12)
     assert np.max(var["rate"].value - 0.5 * x.mean(axis=0)) > 1e-6   # the plain sum is lower
+
+
+def test_dpp_block_takes_the_steps_of_the_rebuilt_one(small):
+    """The DPP (P4.5), compiled once per visit, and the model rebuilt with constants
+    at every round are the same problem: the block takes the same steps and returns
+    the same design, within the solver's accuracy (its gap tolerance is 1e-6)."""
+    p, ue, d = small
+    a = solve_p4(d, p, ue, max_rounds=4, dpp=False)
+    b = solve_p4(d, p, ue, max_rounds=4, dpp=True)
+    assert a.info["accepted"] == b.info["accepted"]
+    np.testing.assert_allclose(b.design.q, a.design.q, rtol=0, atol=1e-3)   # m
+    assert evaluate(b.design, p, ue).msee == pytest.approx(evaluate(a.design, p, ue).msee,
+                                                           rel=1e-6)
 
 
 def test_model_optimum_is_not_below_a_converged_point():

@@ -58,10 +58,12 @@ exponential-cone model can land on a worse point.  The trust region keeps
 each step where the model is accurate and gives a rejection mechanism.
 
 Only the scheduled pairs (``zeta_k[n] > 0``, ``p_k[n] > 0``, ``p_u[n] > 0``)
-enter the rate, so the slacks ``r, s, u`` have one entry per pair.  Every
-round rebuilds the model with constants (``dpp=True`` compiles it once; see
-:func:`build_p45_model`), which also gives the non-positive pairs weight 0
-(departure 3).  The affine bounds' coefficients are read off the
+enter the rate, so the slacks ``r, s, u`` have one entry per pair.  A visit
+of the block builds the model once with ``cp.Parameter`` objects (DPP) and
+compiles it once; every Dinkelbach round then only sets the parameters
+(``solve_p4(..., dpp=False)`` rebuilds the model with constants at every
+round instead; see :func:`build_p45_model`).  Both forms give the pairs whose
+secrecy rate is not positive at the expansion point weight 0 (departure 3).  The affine bounds' coefficients are read off the
 :mod:`~thzuur_lib.bounds` functions
 (:func:`~thzuur_lib.subproblems.common.affine_coefficients`): no formula is
 written twice.
@@ -152,8 +154,8 @@ class P45Model:
         exponential-cone slacks ``xr, tr, Sr, xw, tw, Sw``) and the expression
         ``rate`` (the left side of (48c), one entry per user, bps/Hz)
     par : dict of cvxpy.Parameter (expansion-point coefficients, ``lam``, ``q0``, ``delta``),
-        or of arrays when the model is rebuilt with constants (then also ``pair_on``,
-        1 for the pairs with a positive secrecy rate at the point, 0 otherwise)
+        or of arrays when the model is rebuilt with constants; ``pair_on`` is 1 for
+        the pairs with a positive secrecy rate at the point, 0 otherwise
     pairs : (M, 2) int array of scheduled ``(n, k)``
     objective : ``"msee"`` or ``"masr"``
     """
@@ -181,6 +183,12 @@ class P45Model:
         """
         c = self.consts
         nn, kk = self.pairs[:, 0], self.pairs[:, 1]
+        # (.)^+ of Eq. (19), departure 3 of the module docstring: weight 0 for the
+        # pairs whose secrecy rate is not positive at the point.  The rebuilt model
+        # weights the rows of its rate matrix; the DPP model takes the weights on the
+        # coefficients of the terms (on^2 = on for the squared ones).
+        on = (c["secrecy"](q0) > 0).astype(float)
+        wgt = on if self.dpp else 1.0
         c0, a_f, H, ka = c["c0"], params.a_f, params.H, _KAPPA
         d_ku = distance_uav_users(q0, ue, H)[nn, kk]            # (M,) m
         d_bu = distance_uav_bs(q0, params.q_b, H)                # (N,) m
@@ -194,17 +202,17 @@ class P45Model:
         y0 = w0p + ka * c0 * r0 * w0p / pk
         cst, (sx, sy) = affine_coefficients(lambda x, y: _b.f41_lb(x, y, r0, y0, k0s, k1s), 2)
         theta = w0p / r0
-        self._set("f41_c", cst)
-        self._set("f41_r", sx)
-        self._set("f41_w", sy)
+        self._set("f41_c", wgt * cst)
+        self._set("f41_r", wgt * sx)
+        self._set("f41_w", wgt * sy)
         # square roots of the nonnegative coefficients of r^2 and w^2: the model uses
         # square(sqrt(coef) r), which keeps the SOC well scaled (coef ~ 1e-10, r^2 ~ 1e7)
-        self._set("f41_rr", np.sqrt(np.maximum(-sy * ka * c0 / (2.0 * pk) * theta, 0.0)))
-        self._set("f41_ww", np.sqrt(np.maximum(-sy * ka * c0 / (2.0 * pk) / theta, 0.0)))
+        self._set("f41_rr", wgt * np.sqrt(np.maximum(-sy * ka * c0 / (2.0 * pk) * theta, 0.0)))
+        self._set("f41_ww", wgt * np.sqrt(np.maximum(-sy * ka * c0 / (2.0 * pk) / theta, 0.0)))
         # (48c), third term: f44_lb(w; w0, k3)
         cst, (sw,) = affine_coefficients(lambda x: _b.f44_lb(x, w0p, c["k3s"]), 1)
-        self._set("f44_c", cst)
-        self._set("f44_w", sw)
+        self._set("f44_c", wgt * cst)
+        self._set("f44_w", wgt * sw)
         # (48d): s <= f43_lb(u; u0, a_f) / kappa (s in units of kappa c0)
         cst, (su,) = affine_coefficients(lambda x: _b.f43_lb(x, u0, a_f), 1)
         self._set("f43_c", cst / ka)
@@ -231,12 +239,12 @@ class P45Model:
         self._set("lam", max(float(lam), 0.0))
         self._set("q0", np.asarray(q0, dtype=float))
         self._set("delta", float(delta))
-        if not self.dpp:
-            # (.)^+ of Eq. (19), departure 3 of the module docstring: weight 0 for the
-            # pairs whose secrecy rate is not positive at the point (the DPP model
-            # keeps every pair)
-            self.par["pair_on"] = (c["secrecy"](q0) > 0).astype(float)
-            self.problem = self.assemble(self.par)   # rebuild with constants: 0.2 s
+        if self.dpp:
+            if "pair_on" in self.par:
+                self.par["pair_on"].value = on
+        else:
+            self.par["pair_on"] = on
+            self.problem = self.assemble(self.par)   # rebuild with constants
         return {"r": r0, "w": w0, "u": u0, "mu": mu0, "s": r0.copy()}
 
 
@@ -254,12 +262,15 @@ def build_p45_model(design: Design, params: Params, ue: np.ndarray,
     objective : {"msee", "masr"}
         ``"masr"`` drops C9 (``omega <= 1``); ``lambda`` is then set to 0 by the caller.
     dpp : bool
-        ``True``: the expansion point, ``lambda`` and ``Delta`` are ``cp.Parameter``
-        objects and the problem is compiled once (``is_dpp()`` holds).  ``False``
-        (default): :meth:`P45Model.set_point` rebuilds the problem with constants.
-        Default setup: the DPP compile takes about 0.15 s through
-        :data:`thzuur_lib.solver.CLARABEL` (4 s through cvxpy's own interface), a
-        plain rebuild about 0.05 s per round; a visit has 1 to 8 rounds.
+        ``True``: the expansion-point data, ``lambda``, ``Delta`` and the pair
+        weights are ``cp.Parameter`` objects and the problem is compiled once
+        (``is_dpp()`` holds); this is what :func:`solve_p4` uses by default.
+        ``False`` (default here, because the values are then plain arrays to
+        inspect): :meth:`P45Model.set_point` rebuilds the problem with constants.
+        The P4 chapter of the book measures both: the DPP compile costs about
+        two plain rebuilds through :data:`thzuur_lib.solver.CLARABEL` (tens of
+        times more through cvxpy's own interface), and a visit has 1 to 8
+        rounds.
 
     Returns
     -------
@@ -327,6 +338,8 @@ def build_p45_model(design: Design, params: Params, ue: np.ndarray,
             par["f41_rr"] = cp.Parameter(M, nonneg=True, name="f41_rr")
             par["f41_ww"] = cp.Parameter(M, nonneg=True, name="f41_ww")
             par["dl_g"] = cp.Parameter((M, 2), name="dl_g")
+            # (.)^+ of Eq. (19): 1 for the pairs with a positive secrecy rate at the point
+            par["pair_on"] = cp.Parameter(M, nonneg=True, name="pair_on")
     scale = OBJECTIVE_SCALE if objective_scale is None else float(objective_scale)
     b = 0.5 * p.a_f
     Sel = np.zeros((M, N))
@@ -370,8 +383,15 @@ def build_p45_model(design: Design, params: Params, ue: np.ndarray,
             term42 = _b.f42_cvx(s, wp, k2s, k3s)
             term44 = par["f44_c"] + cp.multiply(par["f44_w"], wp)
             on = par.get("pair_on")
-            A_on = A if on is None else A * on[None, :]
-            rate = A_on @ (term41 - term42 + term44)                        # (K,) bps/Hz
+            if isinstance(on, cp.Parameter):
+                # DPP: the weights are data, not structure. set_point has multiplied the
+                # coefficients of term41 and term44 by them already (a parameter times a
+                # parameter-affine term would not be DPP); term42 has no parameter.
+                A_on = A
+                rate = A @ (term41 - cp.multiply(on, term42) + term44)      # (K,) bps/Hz
+            else:
+                A_on = A if on is None else A * on[None, :]
+                rate = A_on @ (term41 - term42 + term44)                    # (K,) bps/Hz
             var["rate"] = rate
             cons += [
                 rate >= psi,                                                # (48c)
@@ -436,7 +456,8 @@ def _project(design: Design, q: np.ndarray, v: np.ndarray, params: Params,
 def solve_p4(design: Design, params: Params, ue: np.ndarray, objective: str = "msee",
              max_rounds: int = 15, eps2: float | None = None, delta0: float = 5.0,
              delta_min: float = 0.05, tol: float = 1e-4, stall_tol: float | None = 2e-3,
-             resume: bool = True, objective_scale: float | None = None) -> BlockProposal:
+             resume: bool = True, objective_scale: float | None = None,
+             dpp: bool = True) -> BlockProposal:
     """Block (P4): Dinkelbach's method (Algorithm 1) on (P4.5), with a trust region.
 
     Parameters
@@ -478,6 +499,14 @@ def solve_p4(design: Design, params: Params, ue: np.ndarray, objective: str = "m
     objective_scale : float, optional
         Factor on the model's objective for the solver; default
         :data:`OBJECTIVE_SCALE` (accurate near a Dinkelbach fixed point).
+    dpp : bool
+        ``True`` (default): the (P4.5) of the visit is built and compiled once with
+        parameters, and each round sets them.  ``False``: the model is rebuilt
+        with constants at every round.  The two are the same problem; the
+        solver's answers agree to its tolerance (not bit for bit, so a long
+        block-coordinate run can take a slightly different route).  On the
+        MSEE-Seq visits of the paper drop the DPP rounds spend about 20 ms less
+        each outside the solver.
 
     Returns
     -------
@@ -501,7 +530,8 @@ def solve_p4(design: Design, params: Params, ue: np.ndarray, objective: str = "m
     status, solver_s, model_value = "not solved", 0.0, None
     try:
         tb = time.perf_counter()
-        model = build_p45_model(design, p, ue, objective, objective_scale=objective_scale)
+        model = build_p45_model(design, p, ue, objective, objective_scale=objective_scale,
+                                dpp=dpp)
         info["build_s"] = time.perf_counter() - tb
         info["pairs"] = int(len(model.pairs))
     except Exception as exc:  # never crash a run
