@@ -204,3 +204,15 @@ def test_cli_exit_codes(tmp_path, chromium):
                          capture_output=True, text=True, timeout=120)
     assert out.returncode == 1, out.stdout + out.stderr
     assert "missing.png" in out.stdout and "b.html does not exist" in out.stdout
+
+
+def test_an_object_repr_on_a_page_fails(tmp_path):
+    """A glued object shown through the wrong role (``{glue:text}`` for a ``Markdown``)
+    puts its repr into the prose; the output check finds it without a browser."""
+    page = tmp_path / "page.html"
+    page.write_text("<html><body><p>Run from the same design, it took "
+                    "&lt;IPython.core.display.Markdown object&gt; steps.</p></body></html>")
+    assert any("repr" in f for f in bc._check_outputs(page))
+    page.write_text("<html><body><p>it took the same steps; x &lt; y &gt; z</p>"
+                    "<pre>from IPython.display import Markdown</pre></body></html>")
+    assert bc._check_outputs(page) == []

@@ -17,7 +17,9 @@ Playwright, and reports for each page:
 * Python warnings, tracebacks and stderr streams in cell outputs (a
   ``cell_output`` block holding ``SomethingWarning:``, ``Traceback (most
   recent call last)`` or an ``output stderr`` / ``traceback`` element): a
-  reader must never meet them (``outputs``);
+  reader must never meet them (``outputs``); so is a Python object's repr
+  anywhere on the page (``<IPython.core.display.Markdown object>``: a glued
+  object shown through the wrong role, ``{glue:text}`` for a ``Markdown``);
 * requests to any host other than the local server, on every page: they are
   blocked (the site must work offline: the book ships its own MathJax and its
   own widget manager) and each is a failure (``external``).
@@ -99,6 +101,9 @@ _VOID = {"area", "base", "br", "col", "embed", "hr", "img", "input", "link", "me
          "track", "wbr"}
 _OUTPUT_CLASSES = ("cell_output", "output_area")
 _BAD_OUTPUT = re.compile(r"\b[A-Z]\w*Warning: |Traceback \(most recent call last\)")
+#: An object's default repr as HTML shows it: ``<IPython.core.display.Markdown object>``,
+#: ``<Figure size 640x480 with 1 Axes>``, ``<... object at 0x7f...>``
+_REPR = re.compile(r"&lt;(?:[A-Za-z_][\w.]*\.\w+ object(?: at 0x[0-9a-f]+)?|Figure size [^&]*)&gt;")
 
 
 class _Outputs(HTMLParser):
@@ -145,9 +150,11 @@ class _Outputs(HTMLParser):
 
 
 def _check_outputs(page: Path) -> list[str]:
-    """Warnings, tracebacks and stderr streams shown in the cell outputs of ``page``."""
+    """Warnings, tracebacks and stderr streams in the cell outputs of ``page``, and
+    object reprs anywhere on it."""
     p = _Outputs()
-    p.feed(page.read_text(encoding="utf-8", errors="replace"))
+    html = page.read_text(encoding="utf-8", errors="replace")
+    p.feed(html)
     found = [f"stderr/traceback output: {t[:160]!r}" for t in p.streams]
     for text in p.blocks:
         for m in _BAD_OUTPUT.finditer(text):
@@ -155,6 +162,8 @@ def _check_outputs(page: Path) -> list[str]:
             line_end = text.find("\n", m.end())
             line = text[line_start:line_end if line_end >= 0 else None].strip()
             found.append(f"warning or traceback in a cell output: {line[:160]!r}")
+    for m in _REPR.finditer(html):
+        found.append(f"an object's repr on the page: {m.group(0)[:160]!r}")
     return list(dict.fromkeys(found))
 
 
