@@ -44,7 +44,7 @@ from ..metrics import mbit_per_joule
 from ..params import Params
 
 __all__ = ["BlockSpec", "BLOCK_SPECS", "INFO_KEYS", "ScheduledPairs", "scheduled_pairs",
-           "rate_weight", "project_power", "report_value", "exact_value", "check_objective",
+           "rate_weight", "project_power", "project_trajectory", "report_value", "exact_value", "check_objective",
            "new_info", "record_solve", "block_options", "affine_coefficients",
            "power_from_solution", "power_block_doc", "pair_channel"]
 
@@ -193,6 +193,30 @@ def project_power(x: np.ndarray, p_max: float, p_ave: float) -> np.ndarray:
     if m > p_ave:
         x = x * (p_ave / m)
     return x
+
+
+def project_trajectory(design: Design, q: np.ndarray, v: np.ndarray, params: Params,
+                       objective: str) -> Design | None:
+    """Clean a (P4) solver answer ``(q, v)`` into a design that passes C1 to C14 (or None).
+
+    Pins C10 exactly, rebuilds ``v[:-1]`` from C11, and if C12-C14 fail by a
+    hair shrinks the loop towards q_I (``q_I + alpha (q - q_I)``, alpha slightly
+    below 1), which scales every velocity and velocity change by alpha and
+    keeps C14 (a convex combination with q_I).
+    """
+    qI = np.asarray(params.q_I)
+    q = np.array(q, dtype=float)
+    q[0] = q[-1] = qI
+    v = np.array(v, dtype=float)
+    for alpha in (1.0, 1 - 1e-8, 1 - 1e-7, 1 - 1e-6, 1 - 1e-5, 1 - 1e-4):
+        qa = qI + alpha * (q - qI)
+        va = v * alpha
+        va[:-1] = (qa[1:] - qa[:-1]) / params.dt
+        cand = design.with_(q=qa, v=va)
+        rep, failed = failed_constraints(cand, params, objective)
+        if not failed:
+            return cand
+    return None
 
 
 def power_from_solution(scaled: np.ndarray, p_max: float, p_ave: float, pairs: ScheduledPairs,

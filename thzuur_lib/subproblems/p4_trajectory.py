@@ -59,12 +59,10 @@ each step where the model is accurate and gives a rejection mechanism.
 
 Only the scheduled pairs (``zeta_k[n] > 0``, ``p_k[n] > 0``, ``p_u[n] > 0``)
 enter the rate, so the slacks ``r, s, u`` have one entry per pair.  A visit
-of the block builds the model once with ``cp.Parameter`` objects (DPP) and
-compiles it once; every Dinkelbach round then only sets the parameters
-(``solve_p4(..., dpp=False)`` rebuilds the model with constants at every
-round instead; see :func:`build_p45_model`).  Both forms give the pairs whose
-secrecy rate is not positive at the expansion point weight 0 (departure 3).  The affine bounds' coefficients are read off the
-:mod:`~thzuur_lib.bounds` functions
+builds and compiles the model once with ``cp.Parameter`` objects (DPP), and
+each round only sets them (``dpp=False`` rebuilds it with constants at every
+round; both weight the pairs as departure 3 says).  The affine bounds'
+coefficients are read off the :mod:`~thzuur_lib.bounds` functions
 (:func:`~thzuur_lib.subproblems.common.affine_coefficients`): no formula is
 written twice.
 
@@ -85,15 +83,15 @@ import numpy as np
 
 from .. import bounds as _b
 from .. import solver as _solver
-from ..blocks import BlockProposal, failed_constraints
+from ..blocks import BlockProposal
 from ..channel import (distance_uav_bs, distance_uav_users, inverse_path_loss,
                        normalised_gain_bs, normalised_gain_users)
 from ..design import Design
 from ..metrics import evaluate
 from ..params import Params
 from ..rates import rate_bs, rate_relay
-from .common import (affine_coefficients, check_objective, new_info, record_solve, report_value,
-                     scheduled_pairs)
+from .common import (affine_coefficients, check_objective, new_info, project_trajectory,
+                     record_solve, report_value, scheduled_pairs)
 
 __all__ = ["solve_p4", "build_p45_model", "P45Model", "exact_ratio", "P4_ATTEMPTS",
            "OBJECTIVE_SCALE"]
@@ -183,10 +181,8 @@ class P45Model:
         """
         c = self.consts
         nn, kk = self.pairs[:, 0], self.pairs[:, 1]
-        # (.)^+ of Eq. (19), departure 3 of the module docstring: weight 0 for the
-        # pairs whose secrecy rate is not positive at the point.  The rebuilt model
-        # weights the rows of its rate matrix; the DPP model takes the weights on the
-        # coefficients of the terms (on^2 = on for the squared ones).
+        # departure 3: weight 0 for the pairs with no positive secrecy rate at the point;
+        # the DPP model takes the weights on the coefficients (on^2 = on when squared)
         on = (c["secrecy"](q0) > 0).astype(float)
         wgt = on if self.dpp else 1.0
         c0, a_f, H, ka = c["c0"], params.a_f, params.H, _KAPPA
@@ -262,15 +258,11 @@ def build_p45_model(design: Design, params: Params, ue: np.ndarray,
     objective : {"msee", "masr"}
         ``"masr"`` drops C9 (``omega <= 1``); ``lambda`` is then set to 0 by the caller.
     dpp : bool
-        ``True``: the expansion-point data, ``lambda``, ``Delta`` and the pair
-        weights are ``cp.Parameter`` objects and the problem is compiled once
-        (``is_dpp()`` holds); this is what :func:`solve_p4` uses by default.
-        ``False`` (default here, because the values are then plain arrays to
+        ``True`` (what :func:`solve_p4` uses): the expansion-point data, ``lambda``,
+        ``Delta`` and the pair weights are ``cp.Parameter`` objects, compiled once
+        (``is_dpp()`` holds).  ``False`` (default here: the data are plain arrays to
         inspect): :meth:`P45Model.set_point` rebuilds the problem with constants.
-        The P4 chapter of the book measures both: the DPP compile costs about
-        two plain rebuilds through :data:`thzuur_lib.solver.CLARABEL` (tens of
-        times more through cvxpy's own interface), and a visit has 1 to 8
-        rounds.
+        The P4 chapter measures the cost of both.
 
     Returns
     -------
@@ -384,9 +376,8 @@ def build_p45_model(design: Design, params: Params, ue: np.ndarray,
             term44 = par["f44_c"] + cp.multiply(par["f44_w"], wp)
             on = par.get("pair_on")
             if isinstance(on, cp.Parameter):
-                # DPP: the weights are data, not structure. set_point has multiplied the
-                # coefficients of term41 and term44 by them already (a parameter times a
-                # parameter-affine term would not be DPP); term42 has no parameter.
+                # DPP: set_point has weighted term41's and term44's coefficients (a parameter
+                # times a parameter-affine term is not DPP); term42 has no parameter
                 A_on = A
                 rate = A @ (term41 - cp.multiply(on, term42) + term44)      # (K,) bps/Hz
             else:
@@ -427,30 +418,6 @@ def build_p45_model(design: Design, params: Params, ue: np.ndarray,
     lam = exact_ratio(design, p, ue)[2] if objective == "msee" else 0.0
     model.set_point(design.q, design.v, lam, 2.0 * p.R2, p, ue)
     return model
-
-
-def _project(design: Design, q: np.ndarray, v: np.ndarray, params: Params,
-             objective: str) -> Design | None:
-    """Clean a solver answer into a design that passes check_constraints (or None).
-
-    Pins C10 exactly, rebuilds ``v[:-1]`` from C11, and if C12-C14 fail by a
-    hair shrinks the loop towards q_I (``q_I + alpha (q - q_I)``, alpha slightly
-    below 1), which scales every velocity and velocity change by alpha and
-    keeps C14 (a convex combination with q_I).
-    """
-    qI = np.asarray(params.q_I)
-    q = np.array(q, dtype=float)
-    q[0] = q[-1] = qI
-    v = np.array(v, dtype=float)
-    for alpha in (1.0, 1 - 1e-8, 1 - 1e-7, 1 - 1e-6, 1 - 1e-5, 1 - 1e-4):
-        qa = qI + alpha * (q - qI)
-        va = v * alpha
-        va[:-1] = (qa[1:] - qa[:-1]) / params.dt
-        cand = design.with_(q=qa, v=va)
-        rep, failed = failed_constraints(cand, params, objective)
-        if not failed:
-            return cand
-    return None
 
 
 def solve_p4(design: Design, params: Params, ue: np.ndarray, objective: str = "msee",
@@ -500,13 +467,9 @@ def solve_p4(design: Design, params: Params, ue: np.ndarray, objective: str = "m
         Factor on the model's objective for the solver; default
         :data:`OBJECTIVE_SCALE` (accurate near a Dinkelbach fixed point).
     dpp : bool
-        ``True`` (default): the (P4.5) of the visit is built and compiled once with
-        parameters, and each round sets them.  ``False``: the model is rebuilt
-        with constants at every round.  The two are the same problem; the
-        solver's answers agree to its tolerance (not bit for bit, so a long
-        block-coordinate run can take a slightly different route).  On the
-        MSEE-Seq visits of the paper drop the DPP rounds spend about 20 ms less
-        each outside the solver.
+        ``True`` (default): the visit's (P4.5) is compiled once and each round sets
+        its parameters; ``False``: rebuilt with constants at every round.  The same
+        problem, solved alike to the solver's tolerance (not bit for bit).
 
     Returns
     -------
@@ -578,7 +541,7 @@ def solve_p4(design: Design, params: Params, ue: np.ndarray, objective: str = "m
         om = float(model.variables["omega"].value)
         info["model_psi"].append(psi)
         info["model_omega"].append(om)
-        cand = _project(cur, model.variables["q"].value, model.variables["v"].value, p,
+        cand = project_trajectory(cur, model.variables["q"].value, model.variables["v"].value, p,
                         objective)
         if cand is None:
             F, ok = None, False
