@@ -25,6 +25,7 @@ again, so that both versions of it are timed in the same run).
 from __future__ import annotations
 
 import argparse
+import contextlib
 import datetime
 import json
 import os
@@ -100,6 +101,17 @@ def machine() -> dict:
 def git(*args, cwd=ROOT) -> str:
     return subprocess.run(["git", *args], cwd=cwd, check=True, capture_output=True,
                           text=True).stdout.strip()
+
+
+@contextlib.contextmanager
+def worktree(ref: str, prefix: str = "thzuur-ref-"):
+    """The code at ``ref``, checked out in a temporary ``git worktree``; removed afterwards."""
+    wt = Path(tempfile.mkdtemp(prefix=prefix)) / "tree"
+    git("worktree", "add", "--detach", str(wt), ref)
+    try:
+        yield wt
+    finally:
+        git("worktree", "remove", "--force", str(wt))
 
 
 def run_tree(src: Path, schemes: list, drops: list, label: str, **extra) -> list:
@@ -261,13 +273,8 @@ def main(argv=None) -> int:
     missing_drops = [d for d in drops if any((str(d), sc) not in have for sc in schemes)]
     if args.against and missing_drops:
         info.update(ref=args.against, ref_commit=git("rev-parse", args.against))
-        tmp = Path(tempfile.mkdtemp(prefix="thzuur-ref-"))
-        wt = tmp / "tree"
-        git("worktree", "add", "--detach", str(wt), args.against)
-        try:
+        with worktree(args.against) as wt:
             rows = judge(run_tree(wt, schemes, missing_drops, f"ref {args.against}"))
-        finally:
-            git("worktree", "remove", "--force", str(wt))
         ref_rows = [r for r in ref_rows or [] if str(r["drop"]) not in map(str, missing_drops)] + rows
     elif args.ref_json and missing_drops:
         sys.exit(f"--ref-json lacks drops {missing_drops}; give --against to run them")

@@ -24,13 +24,12 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-import tempfile
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import numpy as np
 
-from bench_schemes import ROOT, git, judge, machine, parse_seeds, run_tree
+from bench_schemes import ROOT, git, judge, machine, parse_seeds, run_tree, worktree
 
 JOINT = "msee-seq,msee-mi,masr-seq"
 
@@ -87,13 +86,8 @@ def main(argv=None) -> int:
     if args.ref == ".":
         fresh, tight = go(ROOT)
     else:
-        tmp = Path(tempfile.mkdtemp(prefix="thzuur-noise-"))
-        wt = tmp / "tree"
-        git("worktree", "add", "--detach", str(wt), args.ref)
-        try:
+        with worktree(args.ref, prefix="thzuur-noise-") as wt:
             fresh, tight = go(wt)
-        finally:
-            git("worktree", "remove", "--force", str(wt))
     base.update({(str(r["drop"]), r["scheme"]): r for r in fresh})
 
     rows = []

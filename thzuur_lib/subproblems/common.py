@@ -44,8 +44,8 @@ from ..metrics import mbit_per_joule
 from ..params import Params
 
 __all__ = ["BlockSpec", "BLOCK_SPECS", "INFO_KEYS", "ScheduledPairs", "scheduled_pairs",
-           "rate_weight", "project_power", "project_trajectory", "report_value", "exact_value", "check_objective",
-           "new_info", "record_solve", "block_options", "affine_coefficients",
+           "rate_weight", "project_power", "project_trajectory", "report_value", "exact_value",
+           "check_objective", "new_info", "record_solve", "block_options", "affine_coefficients",
            "power_from_solution", "power_block_doc", "pair_channel"]
 
 #: Keys every block's ``info`` holds, with one meaning across blocks.
