@@ -199,11 +199,13 @@ def test_pairs_with_no_secrecy_rate_get_weight_zero(small, dpp):
     assert x[n_bad].min() < 0                              # the case is what it claims
     model = build_p45_model(dd, p, ue, dpp=dpp)
     sl = _exact_slacks(model, dd.q, dd.v, p, ue)
-    on = model.par["pair_on"]
-    assert np.sum(on.value if dpp else on) == len(model.pairs) - 1
+    A_on = model.par["A_on"]
+    assert np.count_nonzero((A_on.value if dpp else A_on).sum(axis=0)) == len(model.pairs) - 1
     var = model.variables
     var["q"].value, var["r"].value, var["s"].value = dd.q, sl["r"], sl["s"]
     var["w"].value, var["u"].value = sl["w"], sl["u"]
+    if dpp:
+        var["x"].value = var["pair_rate"].value        # the hypograph slack, tight
     np.testing.assert_allclose(var["rate"].value, evaluate(dd, p, ue).asr, rtol=1e-9,
                                atol=1e-12)
     assert np.max(var["rate"].value - 0.5 * x.mean(axis=0)) > 1e-6   # the plain sum is lower
@@ -220,6 +222,33 @@ def test_dpp_block_takes_the_steps_of_the_rebuilt_one(small):
     np.testing.assert_allclose(b.design.q, a.design.q, rtol=0, atol=1e-3)   # m
     assert evaluate(b.design, p, ue).msee == pytest.approx(evaluate(a.design, p, ue).msee,
                                                            rel=1e-6)
+
+
+def test_visits_share_one_compiled_model_with_their_own_data(small):
+    """With one pair per slot, a visit takes the model an earlier visit compiled; every
+    datum of the visit (schedule, powers, user positions of the pairs) is a parameter, so
+    at another design the shared model solves the same problem as a new one."""
+    p, ue, d = small
+    first = solve_p4(d, p, ue, max_rounds=2)
+    second = solve_p4(d, p, ue, max_rounds=2)
+    assert second.info["model_cached"]
+    assert second.info["accepted"] == first.info["accepted"]
+    np.testing.assert_array_equal(second.design.q, first.design.q)   # the same data
+    # another schedule (users swapped in every slot) and other powers
+    other = d.with_(zeta=d.zeta[:, ::-1].copy(), pk=0.7 * d.pk[:, ::-1], pu=0.8 * d.pu,
+                    pb=1.3 * d.pb)
+    shared = build_p45_model(other, p, ue, dpp=True)
+    assert shared.cached
+    fresh = build_p45_model(other, p, ue, dpp=True, reuse=False)
+    assert not fresh.cached and fresh.problem is not shared.problem
+    values = []
+    for model in (shared, fresh):
+        model.set_point(other.q, other.v, 0.9 * exact_ratio(other, p, ue)[2], 5.0, p, ue)
+        sol = solver_mod.solve_problem(model.problem)
+        assert sol.status == cp.OPTIMAL
+        values.append((model.problem.value, model.variables["q"].value.copy()))
+    assert values[0][0] == pytest.approx(values[1][0], rel=1e-6)
+    np.testing.assert_allclose(values[0][1], values[1][1], rtol=0, atol=1e-3)   # m
 
 
 def test_model_optimum_is_not_below_a_converged_point():

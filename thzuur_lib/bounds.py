@@ -42,7 +42,7 @@ from .params import Params
 __all__ = [
     "z1", "z1_cvx", "z1_cvx_epigraph", "z1_hessian", "z2", "z2_cvx", "z2_grad", "z2_hessian", "f1_ub", "f1_ub_printed",
     "f2", "f2_cvx", "f2_tangent", "f2_grad", "f3", "jam",
-    "f41", "f41_lb", "f42", "f42_cvx", "f42_lb", "f43", "f43_lb", "f43_grad",
+    "f41", "f41_lb", "f42", "f42_cvx", "f42_cvx_log", "f42_lb", "f43", "f43_lb", "f43_grad",
     "f44", "f44_cvx", "f44_lb",
     "induced_mu", "induced_lin_lhs", "flight_power_ub", "flight_power_ub_cvx",
     "dist_sq_lin", "numeric_gradient", "numeric_hessian",
@@ -347,12 +347,17 @@ def f42_cvx(x, y, c, d):
     """Remark after (P4.5): f42 = LSE(0, ln c - ln x, ln d - ln y), DCP-convex.
 
     Vectorised: the three terms are stacked and ``cp.log_sum_exp(.., axis=0)``
-    is taken elementwise.
+    is taken elementwise.  :func:`f42_cvx_log` is the same with ``ln c`` and
+    ``ln d`` given (for instance as ``cp.Parameter`` objects, which keeps a model DPP).
     """
-    c, d = _arr(c), _arr(d)
-    shape = np.broadcast_shapes(x.shape, y.shape, c.shape, d.shape)
-    t1 = _bcast(np.log(c) - cp.log(x), shape)
-    t2 = _bcast(np.log(d) - cp.log(y), shape)
+    return f42_cvx_log(x, y, np.log(_arr(c)), np.log(_arr(d)))
+
+
+def f42_cvx_log(x, y, log_c, log_d):
+    """:func:`f42_cvx` with ``log_c = ln c`` and ``log_d = ln d`` (arrays or parameters)."""
+    shape = np.broadcast_shapes(x.shape, y.shape, np.shape(log_c), np.shape(log_d))
+    t1 = _bcast(log_c - cp.log(x), shape)
+    t2 = _bcast(log_d - cp.log(y), shape)
     zero = cp.Constant(np.zeros(shape))
     return _lse_rows([zero, t1, t2])
 

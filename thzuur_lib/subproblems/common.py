@@ -46,7 +46,7 @@ from ..params import Params
 __all__ = ["BlockSpec", "BLOCK_SPECS", "INFO_KEYS", "ScheduledPairs", "scheduled_pairs",
            "rate_weight", "project_power", "project_trajectory", "report_value", "exact_value",
            "check_objective", "new_info", "record_solve", "block_options", "affine_coefficients",
-           "power_from_solution", "power_block_doc", "pair_channel"]
+           "power_from_solution", "power_block_doc", "pair_channel", "ModelCache"]
 
 #: Keys every block's ``info`` holds, with one meaning across blocks.
 INFO_KEYS = {
@@ -317,3 +317,29 @@ def record_solve(info: dict, sinfo: _solver.SolveInfo) -> None:
     info["iterations"] += 1
     info["statuses"].append(sinfo.status)
     info["attempts"].append(sinfo.attempt)
+
+
+class ModelCache:
+    """Compiled models of one block in this process, least recently used dropped first.
+
+    :meth:`take` removes the model for ``key`` (``None`` if there is none) and
+    :meth:`give` puts one back, so a model in use is never handed to a second caller
+    (MSEE-MI runs its blocks in threads).
+    """
+
+    def __init__(self, size: int = 8):
+        self.size = int(size)
+        self._models: dict = {}
+
+    def take(self, key):
+        return self._models.pop(key, None)
+
+    def give(self, key, model) -> None:
+        self._models.pop(key, None)
+        if len(self._models) >= self.size:
+            self._models.pop(next(iter(self._models)))
+        self._models[key] = model            # most recently used last
+
+    def __len__(self) -> int:
+        return len(self._models)
+

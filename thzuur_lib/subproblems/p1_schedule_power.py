@@ -67,8 +67,8 @@ from ..design import Design
 from ..metrics import evaluate
 from ..params import Params
 from ..power import flight_power
-from .common import (affine_coefficients, check_objective, exact_value, rate_weight,
-                     report_value)
+from .common import (ModelCache, affine_coefficients, check_objective, exact_value,
+                     rate_weight, report_value)
 from .p1_rounding import (ZT_FLOOR, binary_candidates, recover_power, repair_schedule,
                           round_schedule, round_schedule_argmax)
 
@@ -86,8 +86,15 @@ MU_RESTART = 1e-3
 #: robust Clarabel.  No SCS: on random drops it was reached at the first solve of
 #: some visits and took about 3 s each (seed 9, MSEE-Seq: 4 of 14 visits); a failed
 #: solve now raises the penalty once instead (see solve_p1).
+#:
+#: ``min_switch_step_length=0`` keeps Clarabel's primal-dual scaling to the end.  By
+#: default a short step makes it switch to dual scaling for the exponential cones, and
+#: on (P1.2) it then crept on with steps of 1e-2 for up to 100 more iterations at a gap
+#: it had already reached, to stop ``AlmostSolved``.  Measured by solving every (P1.2)
+#: of one MSEE-Seq run on the paper drop both ways (``benchmarks/bench_p1_solver.py``).
 P1_ATTEMPTS = (("clarabel-gap1e-6", _solver.CLARABEL, {**_solver.CLARABEL_BASE,
-                                                   "tol_gap_abs": 1e-6, "tol_gap_rel": 1e-6}),
+                                                   "tol_gap_abs": 1e-6, "tol_gap_rel": 1e-6,
+                                                   "min_switch_step_length": 0.0}),
                _solver.ATTEMPTS[1])
 
 
@@ -251,22 +258,20 @@ class P1Model:
 #: jobs dealt alternately, with ``pk_ave`` and ``pk_max`` in the key and without).
 #: A compile takes about 0.03 s at N = 100, K = 5 through
 #: :data:`thzuur_lib.solver.CLARABEL` (0.3 to 1.0 s through cvxpy's own interface).
-_MODELS: dict = {}
+_MODELS = ModelCache(8)
 
 
 def p1_model_for(coef: dict, params: Params) -> P1Model:
     """The process's (P1.2) model for this shape and reading of C3, loaded with ``coef``."""
     N, K = coef["B"].shape
     key = (N, K, params.c3_mode)
-    model = _MODELS.pop(key, None)
+    model = _MODELS.take(key)
     if model is None:
-        if len(_MODELS) >= 8:
-            _MODELS.pop(next(iter(_MODELS)))
         model = P1Model(coef, params)
     else:
         model.set_budgets(params)
         model.set_coefficients(coef)
-    _MODELS[key] = model            # most recently used last
+    _MODELS.give(key, model)
     return model
 
 

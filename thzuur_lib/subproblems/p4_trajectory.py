@@ -46,25 +46,18 @@ objective at least the model's):
    scheduled pair, as printed, is a restriction too, but it is not tight at
    the point when some pair is negative.
 
-Because every bound is global and tight at the expansion point, the exact
-Dinkelbach objective cannot fall in exact arithmetic.  The trust region
-``||q[n] - q^(m)[n]|| <= Delta`` (default 5 m, halved and the step rejected
-whenever the exact MSEE of a round falls or the round is infeasible after
-projection) is there for the inexact world: the tangent bounds
-(``f41_lb``, ``f43_lb``, ``f44_lb``, ``dist_sq_lin``, ``induced_lin_lhs``)
-become loose far from the expansion point, so a long step is mostly spent
-on a pessimistic model, and an inaccurate solve of a badly scaled
-exponential-cone model can land on a worse point.  The trust region keeps
-each step where the model is accurate and gives a rejection mechanism.
+Every bound is global and tight at the expansion point, so the exact Dinkelbach
+objective cannot fall in exact arithmetic.  The trust region ``||q[n] - q^(m)[n]||
+<= Delta`` (default 5 m, halved and the step rejected whenever the exact MSEE of a
+round falls or the projected round is infeasible) is for the inexact world: far from
+the point the tangent bounds are loose and a long step is spent on a pessimistic model.
 
-Only the scheduled pairs (``zeta_k[n] > 0``, ``p_k[n] > 0``, ``p_u[n] > 0``)
-enter the rate, so the slacks ``r, s, u`` have one entry per pair.  A visit
-builds and compiles the model once with ``cp.Parameter`` objects (DPP), and
-each round only sets them (``dpp=False`` rebuilds it with constants at every
-round; both weight the pairs as departure 3 says).  The affine bounds'
-coefficients are read off the :mod:`~thzuur_lib.bounds` functions
-(:func:`~thzuur_lib.subproblems.common.affine_coefficients`): no formula is
-written twice.
+Only the scheduled pairs (``zeta_k[n] > 0``, ``p_k[n] > 0``, ``p_u[n] > 0``) enter the
+rate, so ``r, s, u`` have one entry per pair.  Everything that changes between rounds
+or visits is a ``cp.Parameter`` (DPP): a round only sets them, and a visit with one
+pair per slot takes the process's compiled model for its setup (``dpp=False`` rebuilds
+the model with constants at every round).  The affine bounds' coefficients are read
+off the :mod:`~thzuur_lib.bounds` functions (:func:`~.common.affine_coefficients`).
 
 Solver.  The block passes its own chain :data:`P4_ATTEMPTS` (Clarabel at a gap
 of 1e-6, then robust Clarabel; no SCS) and scales the objective by
@@ -90,32 +83,29 @@ from ..design import Design
 from ..metrics import evaluate
 from ..params import Params
 from ..rates import rate_bs, rate_relay
-from .common import (affine_coefficients, check_objective, new_info, project_trajectory,
-                     record_solve, report_value, scheduled_pairs)
+from .common import (ModelCache, affine_coefficients, check_objective, new_info,
+                     project_trajectory, record_solve, report_value, scheduled_pairs)
 
 __all__ = ["solve_p4", "build_p45_model", "P45Model", "exact_ratio", "P4_ATTEMPTS",
            "OBJECTIVE_SCALE"]
 
-#: Fallback chain of this block: Clarabel with a duality-gap tolerance of 1e-6 (100
-#: times below eps2 = 1e-4; every point is re-evaluated exactly), then robust Clarabel.
-#: Near a Dinkelbach fixed point ``psi - lambda omega`` tends to 0, so Clarabel's gap
-#: tests (1e-8) become an absolute test, which it rarely met on this model (it stopped
-#: ``AlmostSolved``, gap about 5e-7), and the library's chain then spent 30 to 50 s a
-#: round in robust Clarabel and SCS.  SCS is left out: where it was reached (seed 3,
-#: MSEE-MI) it took about 7 s for a round whose answer the acceptance rule rejected.
+#: Fallback chain of this block: Clarabel at a duality-gap tolerance of 1e-6 (100 times
+#: below eps2; every point is re-evaluated exactly), then robust Clarabel.  Near a
+#: Dinkelbach fixed point ``psi - lambda omega`` tends to 0 and the default gap test
+#: (1e-8) was rarely met (``AlmostSolved`` at about 5e-7; the chain then spent 30 to 50 s
+#: a round in robust Clarabel and SCS).  No SCS: on seed 3, MSEE-MI, it took about 7 s
+#: for a round that the acceptance rule rejected.
 P4_ATTEMPTS = (("clarabel-gap1e-6", _solver.CLARABEL, {**_solver.CLARABEL_BASE,
                                                    "tol_gap_abs": 1e-6, "tol_gap_rel": 1e-6}),
                _solver.ATTEMPTS[1])
 
-#: Factor on the objective ``psi - lambda omega`` handed to the solver (same optimum,
-#: other scale).  Near a Dinkelbach fixed point the objective is about 1e-3 while the
-#: constraints carry numbers of 1 to 1e3, and Clarabel stopped below the optimum: at
-#: MSEE-FPow's final design on seed 4 (N = 100, K = 5), 1 mm trust radius, unscaled:
-#: 131 iterations, ``optimal_inaccurate``, ``psi - lambda omega = -1.5e-3`` although
-#: the expansion point is feasible with value 0; scaled by 10 to 1000: 37 to 42
-#: iterations, ``optimal``, +1.4e-5.  The joint schemes use it in their tight phase
-#: only (:data:`thzuur_lib.bcd.LOOSE_OPTIONS` says why); (P1.2), (P2), (P3.1) stay
-#: unscaled (scaled by 100 they lowered MSEE-Seq's result on all five drops tried).
+#: Factor on the objective ``psi - lambda omega`` handed to the solver (same optimum).
+#: Near a Dinkelbach fixed point the objective is about 1e-3, the constraints carry 1
+#: to 1e3, and Clarabel stopped below the optimum: MSEE-FPow's final design on seed 4,
+#: 1 mm trust radius, unscaled: 131 iterations, ``optimal_inaccurate``, -1.5e-3 (the
+#: point itself has 0); scaled by 10 to 1000: 37 to 42 iterations, ``optimal``, +1.4e-5.
+#: The joint schemes use it in their tight phase only (see :data:`~thzuur_lib.bcd.LOOSE_OPTIONS`);
+#: (P1.2), (P2), (P3.1) stay unscaled (scaled, MSEE-Seq fell on all five drops tried).
 OBJECTIVE_SCALE = 100.0
 
 _PB_FLOOR = 1e-12  # W; k3 = p_b must be > 0 inside f42/f44 (log of k3)
@@ -150,10 +140,13 @@ class P45Model:
     problem : cvxpy.Problem
     variables : dict of cvxpy.Variable (``psi, omega, mu, q, v, s, r, w, u`` and the
         exponential-cone slacks ``xr, tr, Sr, xw, tw, Sw``) and the expression
-        ``rate`` (the left side of (48c), one entry per user, bps/Hz)
-    par : dict of cvxpy.Parameter (expansion-point coefficients, ``lam``, ``q0``, ``delta``),
-        or of arrays when the model is rebuilt with constants; ``pair_on`` is 1 for
-        the pairs with a positive secrecy rate at the point, 0 otherwise
+        the expressions ``pair_rate`` (the bound of each pair's secrecy rate, one entry per
+        pair) and ``rate`` (the left side of (48c), one entry per user, bps/Hz); the DPP
+        model has the slack ``x <= pair_rate`` and ``rate = A_on @ x``
+    par : dict of cvxpy.Parameter (expansion-point coefficients, ``lam``, ``q0``, ``delta``,
+        the visit's ``qk``, ``r_max``, ``log_k2``, ``log_k3``), or of arrays when the model
+        is rebuilt with constants; ``A_on`` (K, M) holds each pair's weight
+        ``zeta / (2 N ln 2)`` if its secrecy rate at the point is positive, 0 otherwise
     pairs : (M, 2) int array of scheduled ``(n, k)``
     objective : ``"msee"`` or ``"masr"``
     """
@@ -166,12 +159,16 @@ class P45Model:
     consts: dict = field(default_factory=dict)
     dpp: bool = False
     assemble: object = None
+    key: tuple | None = None
+    core: tuple | None = None
+    cached: bool = False
 
-    def _set(self, name: str, value) -> None:
-        if self.dpp:
-            self.par[name].value = value
-        else:
-            self.par[name] = np.asarray(value, dtype=float) if np.ndim(value) else float(value)
+    def _set(self, **values) -> None:
+        for name, value in values.items():
+            if self.dpp:
+                self.par[name].value = value
+            else:
+                self.par[name] = np.asarray(value, dtype=float) if np.ndim(value) else float(value)
 
     def set_point(self, q0: np.ndarray, v0: np.ndarray, lam: float, delta: float,
                   params: Params, ue: np.ndarray) -> dict:
@@ -181,10 +178,8 @@ class P45Model:
         """
         c = self.consts
         nn, kk = self.pairs[:, 0], self.pairs[:, 1]
-        # departure 3: weight 0 for the pairs with no positive secrecy rate at the point;
-        # the DPP model takes the weights on the coefficients (on^2 = on when squared)
+        # departure 3: weight 0 for the pairs with no positive secrecy rate at the point
         on = (c["secrecy"](q0) > 0).astype(float)
-        wgt = on if self.dpp else 1.0
         c0, a_f, H, ka = c["c0"], params.a_f, params.H, _KAPPA
         d_ku = distance_uav_users(q0, ue, H)[nn, kk]            # (M,) m
         d_bu = distance_uav_bs(q0, params.q_b, H)                # (N,) m
@@ -198,55 +193,42 @@ class P45Model:
         y0 = w0p + ka * c0 * r0 * w0p / pk
         cst, (sx, sy) = affine_coefficients(lambda x, y: _b.f41_lb(x, y, r0, y0, k0s, k1s), 2)
         theta = w0p / r0
-        self._set("f41_c", wgt * cst)
-        self._set("f41_r", wgt * sx)
-        self._set("f41_w", wgt * sy)
+        self._set(f41_c=cst, f41_r=sx, f41_w=sy)
         # square roots of the nonnegative coefficients of r^2 and w^2: the model uses
         # square(sqrt(coef) r), which keeps the SOC well scaled (coef ~ 1e-10, r^2 ~ 1e7)
-        self._set("f41_rr", wgt * np.sqrt(np.maximum(-sy * ka * c0 / (2.0 * pk) * theta, 0.0)))
-        self._set("f41_ww", wgt * np.sqrt(np.maximum(-sy * ka * c0 / (2.0 * pk) / theta, 0.0)))
+        self._set(f41_rr=np.sqrt(np.maximum(-sy * ka * c0 / (2.0 * pk) * theta, 0.0)),
+                  f41_ww=np.sqrt(np.maximum(-sy * ka * c0 / (2.0 * pk) / theta, 0.0)))
         # (48c), third term: f44_lb(w; w0, k3)
         cst, (sw,) = affine_coefficients(lambda x: _b.f44_lb(x, w0p, c["k3s"]), 1)
-        self._set("f44_c", wgt * cst)
-        self._set("f44_w", wgt * sw)
+        self._set(f44_c=cst, f44_w=sw)
         # (48d): s <= f43_lb(u; u0, a_f) / kappa (s in units of kappa c0)
         cst, (su,) = affine_coefficients(lambda x: _b.f43_lb(x, u0, a_f), 1)
-        self._set("f43_c", cst / ka)
-        self._set("f43_u", su / ka)
+        self._set(f43_c=cst / ka, f43_u=su / ka)
         # last constraint of (P4.5): u^2 <= dist_sq_lin(q; q0, q_k, H)
-        ex = np.zeros_like(q0)
-        ex[:, 0] = 1.0
-        ey = np.zeros_like(q0)
-        ey[:, 1] = 1.0
+        ex, ey = np.zeros_like(q0), np.zeros_like(q0)
+        ex[:, 0] = ey[:, 1] = 1.0
         D0 = _b.dist_sq_lin(np.zeros_like(q0), q0, ue, H)[nn, kk]
         Dx = _b.dist_sq_lin(ex, q0, ue, H)[nn, kk] - D0
         Dy = _b.dist_sq_lin(ey, q0, ue, H)[nn, kk] - D0
-        self._set("dl_c", D0)
-        self._set("dl_g", np.column_stack([Dx, Dy]))
+        self._set(dl_c=D0, dl_g=np.column_stack([Dx, Dy]))
         # (42): induced_lin_lhs(mu, v; mu0, v0, nu0) >= mu^-2
         N = q0.shape[0]
         L0 = _b.induced_lin_lhs(np.zeros(N), np.zeros((N, 2)), mu0, v0, params.nu0)
         Lm = _b.induced_lin_lhs(np.ones(N), np.zeros((N, 2)), mu0, v0, params.nu0) - L0
         Lx = _b.induced_lin_lhs(np.zeros(N), ex, mu0, v0, params.nu0) - L0
         Ly = _b.induced_lin_lhs(np.zeros(N), ey, mu0, v0, params.nu0) - L0
-        self._set("ind_c", L0)
-        self._set("ind_mu", Lm)
-        self._set("ind_v", np.column_stack([Lx, Ly]))
-        self._set("lam", max(float(lam), 0.0))
-        self._set("q0", np.asarray(q0, dtype=float))
-        self._set("delta", float(delta))
-        if self.dpp:
-            if "pair_on" in self.par:
-                self.par["pair_on"].value = on
-        else:
-            self.par["pair_on"] = on
+        self._set(ind_c=L0, ind_mu=Lm, ind_v=np.column_stack([Lx, Ly]),
+                  lam=max(float(lam), 0.0), q0=np.asarray(q0, dtype=float), delta=float(delta))
+        if "A_on" in self.par or not self.dpp:
+            self._set(A_on=c["A"] * on[None, :])
+        if not self.dpp:
             self.problem = self.assemble(self.par)   # rebuild with constants
         return {"r": r0, "w": w0, "u": u0, "mu": mu0, "s": r0.copy()}
 
 
 def build_p45_model(design: Design, params: Params, ue: np.ndarray,
                     objective: str = "msee", dpp: bool = False,
-                    objective_scale: float | None = None) -> P45Model:
+                    objective_scale: float | None = None, reuse: bool = True) -> P45Model:
     """Build the (P4.5) model for the fixed schedule and powers of ``design``.
 
     Parameters
@@ -259,10 +241,12 @@ def build_p45_model(design: Design, params: Params, ue: np.ndarray,
         ``"masr"`` drops C9 (``omega <= 1``); ``lambda`` is then set to 0 by the caller.
     dpp : bool
         ``True`` (what :func:`solve_p4` uses): the expansion-point data, ``lambda``,
-        ``Delta`` and the pair weights are ``cp.Parameter`` objects, compiled once
-        (``is_dpp()`` holds).  ``False`` (default here: the data are plain arrays to
-        inspect): :meth:`P45Model.set_point` rebuilds the problem with constants.
-        The P4 chapter measures the cost of both.
+        ``Delta``, the pair weights and the visit's data are ``cp.Parameter`` objects
+        (``is_dpp()`` holds); with one pair per slot, in slot order, the model comes
+        from the process's cache (:data:`_P45_MODELS`), compiled once per setup,
+        objective and shape (``reuse=False``: always a new one).  ``False`` (default
+        here: the data are plain arrays to inspect): :meth:`P45Model.set_point`
+        rebuilds the problem with constants.
 
     Returns
     -------
@@ -291,7 +275,6 @@ def build_p45_model(design: Design, params: Params, ue: np.ndarray,
     k1s = c0 * ka / pu
     k2s = pk / (c0 * ka)
     k3s = pb / (c0 * ka)
-    qI = np.asarray(p.q_I)
     qb = np.asarray(p.q_b)
     # Boxes on the slacks r, w (units of kappa c0): the largest value d^2 exp(a_f d) can
     # take anywhere in the flying region C14.  They cut nothing from (P4) (r = g(q)
@@ -300,44 +283,83 @@ def build_p45_model(design: Design, params: Params, ue: np.ndarray,
     dmax_k = np.sqrt((np.linalg.norm(ue - qb[None, :], axis=1) + p.R2) ** 2 + p.H ** 2)
     r_max = 1.01 * inverse_path_loss(dmax_k[kk], p.a_f) / ka if M else np.zeros(0)
     w_max = 1.01 * float(inverse_path_loss(math.sqrt(p.R2 ** 2 + p.H ** 2), p.a_f)) / ka
-    sq = math.sqrt(ka)
+    zeta_nk, pk_nk, pb_n, pu_n = design.zeta, design.pk, design.pb, design.pu
 
-    q = cp.Variable((N, 2), name="q")
-    v = cp.Variable((N, 2), name="v")
-    mu = cp.Variable(N, name="mu", pos=True)
-    omega = cp.Variable(name="omega")
-    psi = cp.Variable(name="psi")
-    w = cp.Variable(N, name="w", pos=True)
-    xw = cp.Variable(N, name="xw")
-    tw = cp.Variable(N, name="tw")
-    Sw = cp.Variable(N, name="Sw")
-    var = {"q": q, "v": v, "mu": mu, "omega": omega, "psi": psi, "w": w,
-           "xw": xw, "tw": tw, "Sw": Sw}
+    def secrecy(q0):
+        """Per-pair ``rate_bs - rate_relay`` (bps/Hz, before (.)^+) at the trajectory ``q0``."""
+        g_ku, g_bu = normalised_gain_users(q0, ue, p), normalised_gain_bs(q0, p)
+        x = (rate_bs(zeta_nk, pk_nk, pu_n, pb_n, g_ku, g_bu)
+             - rate_relay(zeta_nk, pk_nk, pb_n, g_ku, g_bu))
+        return x[nn, kk]
+
+    A = sched.A.toarray()                  # (K, M): zeta_k[n] / (2 N ln 2) per pair
+    consts = {"c0": c0, "pk": pk, "pu": pu, "k0s": k0s, "k1s": k1s, "k3s": k3s, "secrecy": secrecy,
+              "A": A}
+    visit = {"qk": ue[kk], "r_max": r_max, "log_k2": np.log(k2s), "log_k3": np.log(k3s)}
+    scale = OBJECTIVE_SCALE if objective_scale is None else float(objective_scale)
+    # one pair per slot, in slot order: the compiled model serves every such visit
+    key = ((p, objective, scale, N, ue.shape[0])
+           if dpp and M == N and np.array_equal(nn, np.arange(N)) else None)
+    core = _P45_MODELS.take(key) if key is not None and reuse else None
+    cached = core is not None
+    if core is None:
+        core = _p45_core(p, N, ue.shape[0], M, objective, scale, dpp,
+                         None if key is not None else nn, w_max)
+    problem, var, par, assemble = core
+    model = P45Model(problem, var, par, pairs, objective, consts, dpp=dpp, assemble=assemble,
+                     key=key, core=core, cached=cached)
     if M:
-        var.update(r=cp.Variable(M, name="r", pos=True), s=cp.Variable(M, name="s", pos=True),
-                   u=cp.Variable(M, name="u", nonneg=True), xr=cp.Variable(M, name="xr"),
-                   tr=cp.Variable(M, name="tr"), Sr=cp.Variable(M, name="Sr"))
+        model._set(**visit)
+    lam = exact_ratio(design, p, ue)[2] if objective == "msee" else 0.0
+    model.set_point(design.q, design.v, lam, 2.0 * p.R2, p, ue)
+    return model
+
+
+#: Compiled (P4.5) models of this process, one per setup, objective and shape, for the
+#: visits with one scheduled pair per slot.  :func:`build_p45_model` takes a model out
+#: and :func:`solve_p4` gives it back at the end of the visit.
+_P45_MODELS = ModelCache(8)
+
+
+def _p45_core(p: Params, N: int, K: int, M: int, objective: str, scale: float, dpp: bool,
+              nn, w_max: float):
+    """Variables, parameters and problem of (P4.5) with ``M`` pairs.
+
+    ``nn`` is the slot of each pair, or ``None`` for pair ``n`` in slot ``n``.  With
+    ``dpp`` every datum that changes between visits or rounds is a parameter, and the
+    rate of (48c) is ``A_on @ x`` with ``x <= term41 - term42 + term44`` per pair
+    (``A_on`` holds the pair weights times the ``(.)^+`` weights of departure 3).
+    """
+    ka = _KAPPA
+    qI = np.asarray(p.q_I)
+    qb = np.asarray(p.q_b)
+    sq = math.sqrt(ka)
+    var = {name: cp.Variable(shape, name=name, **kw) for name, shape, kw in (
+        ("q", (N, 2), {}), ("v", (N, 2), {}), ("mu", N, {"pos": True}), ("omega", (), {}),
+        ("psi", (), {}), ("w", N, {"pos": True}), ("xw", N, {}), ("tw", N, {}), ("Sw", N, {}))}
+    if M:
+        var.update({name: cp.Variable(M, name=name, **kw) for name, kw in (
+            ("r", {"pos": True}), ("s", {"pos": True}), ("u", {"nonneg": True}), ("xr", {}),
+            ("tr", {}), ("Sr", {})) + ((("x", {}),) if dpp else ())})
+    q, v, mu, omega, psi, w, xw, tw, Sw = (var[k] for k in
+                                           ("q", "v", "mu", "omega", "psi", "w", "xw", "tw", "Sw"))
     par: dict = {}
     if dpp:
-        par = {"lam": cp.Parameter(nonneg=True, name="lam"),
-               "q0": cp.Parameter((N, 2), name="q0"),
-               "delta": cp.Parameter(nonneg=True, name="delta"),
-               "ind_c": cp.Parameter(N), "ind_mu": cp.Parameter(N),
-               "ind_v": cp.Parameter((N, 2))}
+        # A_on: pair weights zeta / (2 N ln 2) times the (.)^+ weights of Eq. (19)
+        shapes = {"lam": (), "q0": (N, 2), "delta": (), "ind_c": N, "ind_mu": N,
+                  "ind_v": (N, 2)}
         if M:
-            for name in ("f41_c", "f41_r", "f41_w", "f44_c", "f44_w", "f43_c", "f43_u", "dl_c"):
-                par[name] = cp.Parameter(M, name=name)
-            par["f41_rr"] = cp.Parameter(M, nonneg=True, name="f41_rr")
-            par["f41_ww"] = cp.Parameter(M, nonneg=True, name="f41_ww")
-            par["dl_g"] = cp.Parameter((M, 2), name="dl_g")
-            # (.)^+ of Eq. (19): 1 for the pairs with a positive secrecy rate at the point
-            par["pair_on"] = cp.Parameter(M, nonneg=True, name="pair_on")
-    scale = OBJECTIVE_SCALE if objective_scale is None else float(objective_scale)
+            shapes.update({name: M for name in ("f41_c", "f41_r", "f41_w", "f44_c", "f44_w",
+                                                "f43_c", "f43_u", "dl_c", "log_k2", "log_k3",
+                                                "f41_rr", "f41_ww", "r_max")},
+                          dl_g=(M, 2), qk=(M, 2), A_on=(K, M))
+        nonneg = {"lam", "delta", "f41_rr", "f41_ww", "r_max", "A_on"}
+        par = {name: cp.Parameter(shape, name=name, nonneg=name in nonneg)
+               for name, shape in shapes.items()}
     b = 0.5 * p.a_f
-    Sel = np.zeros((M, N))
-    Sel[np.arange(M), nn] = 1.0
-    A = sched.A.toarray()                  # (K, M): zeta_k[n] / (2 N ln 2) per pair
-    qk = ue[kk]
+    if nn is not None:
+        Sel = np.zeros((M, N))
+        Sel[np.arange(M), nn] = 1.0
 
     def assemble(par: dict) -> cp.Problem:
         """(P4.5) with the expansion-point data ``par`` (Parameters or arrays)."""
@@ -367,57 +389,41 @@ def build_p45_model(design: Design, params: Params, ue: np.ndarray,
         if M:
             r, s, u = var["r"], var["s"], var["u"]
             xr, tr, Sr = var["xr"], var["tr"], var["Sr"]
-            qp = Sel @ q
-            wp = Sel @ w
+            qp = q if nn is None else Sel @ q
+            wp = w if nn is None else Sel @ w
             term41 = (par["f41_c"] + cp.multiply(par["f41_r"], r) + cp.multiply(par["f41_w"], wp)
                       - cp.square(cp.multiply(par["f41_rr"], r))
                       - cp.square(cp.multiply(par["f41_ww"], wp)))
-            term42 = _b.f42_cvx(s, wp, k2s, k3s)
+            term42 = _b.f42_cvx_log(s, wp, par["log_k2"], par["log_k3"])
             term44 = par["f44_c"] + cp.multiply(par["f44_w"], wp)
-            on = par.get("pair_on")
-            if isinstance(on, cp.Parameter):
-                # DPP: set_point has weighted term41's and term44's coefficients (a parameter
-                # times a parameter-affine term is not DPP); term42 has no parameter
-                A_on = A
-                rate = A @ (term41 - cp.multiply(on, term42) + term44)      # (K,) bps/Hz
+            var["pair_rate"] = term41 - term42 + term44                    # (M,) bps/Hz
+            if dpp:
+                # a parameter times a parameter-affine term is not DPP: the weights act
+                # on the hypograph x of each pair's rate (A_on >= 0, so x is tight)
+                rate = par["A_on"] @ var["x"]                               # (K,) bps/Hz
+                cons.append(var["x"] <= var["pair_rate"])
             else:
-                A_on = A if on is None else A * on[None, :]
-                rate = A_on @ (term41 - term42 + term44)                    # (K,) bps/Hz
+                A_on = par["A_on"]
+                rate = A_on @ var["pair_rate"]                              # (K,) bps/Hz
+                if np.any(A_on.sum(axis=1) == 0):  # a user with no (positive) slot: ASR 0
+                    cons.append(psi <= 0)
             var["rate"] = rate
             cons += [
                 rate >= psi,                                                # (48c)
                 s <= par["f43_c"] + cp.multiply(par["f43_u"], u),           # (48d)
                 cp.square(u) <= par["dl_c"] + cp.sum(cp.multiply(par["dl_g"], qp), axis=1),
                 # (43e) exactly: d_ku^2 exp(a_f d_ku) <= kappa r
-                xr >= cp.norm(cp.hstack([qp - qk, np.full((M, 1), p.H)]), 2, axis=1),
+                xr >= cp.norm(cp.hstack([qp - par["qk"], np.full((M, 1), p.H)]), 2, axis=1),
                 b * cp.square(xr) <= tr,
                 cp.rel_entr(xr, sq * Sr) + tr <= 0,
                 cp.square(Sr) <= r,
-                r <= r_max,                                                 # valid box
+                r <= par["r_max"],                                          # valid box
             ]
-            if np.any(A_on.sum(axis=1) == 0):  # a user with no (positive) slot has ASR 0
-                cons.append(psi <= 0)
         else:
             cons.append(psi <= 0)
         return cp.Problem(cp.Maximize(scale * (psi - par["lam"] * omega)), cons)
 
-    zeta_nk, pk_nk, pb_n, pu_n = design.zeta, design.pk, design.pb, design.pu
-
-    def secrecy(q0):
-        """Per-pair ``rate_bs - rate_relay`` (bps/Hz, before (.)^+) at the trajectory ``q0``."""
-        g_ku, g_bu = normalised_gain_users(q0, ue, p), normalised_gain_bs(q0, p)
-        x = (rate_bs(zeta_nk, pk_nk, pu_n, pb_n, g_ku, g_bu)
-             - rate_relay(zeta_nk, pk_nk, pb_n, g_ku, g_bu))
-        return x[nn, kk]
-
-    consts = {"c0": c0, "pk": pk, "pu": pu, "k0s": k0s, "k1s": k1s, "k2s": k2s, "k3s": k3s,
-              "secrecy": secrecy}
-    model = P45Model(None, var, par, pairs, objective, consts, dpp=dpp, assemble=assemble)
-    if dpp:
-        model.problem = assemble(par)
-    lam = exact_ratio(design, p, ue)[2] if objective == "msee" else 0.0
-    model.set_point(design.q, design.v, lam, 2.0 * p.R2, p, ue)
-    return model
+    return (assemble(par) if dpp else None), var, par, assemble
 
 
 def solve_p4(design: Design, params: Params, ue: np.ndarray, objective: str = "msee",
@@ -447,29 +453,22 @@ def solve_p4(design: Design, params: Params, ue: np.ndarray, objective: str = "m
     tol : float
         For ``"masr"``: stop when the fractional increase of min ASR is below ``tol``.
     stall_tol : float or None
-        Inexact block step (``"msee"``): stop after an accepted round whose
-        exact ratio rose by less than this fraction, even if ``|F| > eps2``.
-        Dinkelbach's later rounds each add a few hundredths of a per cent
-        (paper drop: rounds 5 to 10 of the first visit add 0.2 % in all),
-        while the other blocks, solved next, move the expansion point
-        anyway; the block-coordinate loop returns to (P4) as long as its
-        pass gain exceeds ``eps1``.  ``None``: Dinkelbach to ``|F| <= eps2``.
+        Inexact block step (``"msee"``): stop after an accepted round whose exact
+        ratio rose by less than this fraction, even if ``|F| > eps2`` (later rounds add
+        hundredths of a per cent, and the loop returns to (P4) while its pass gain
+        exceeds ``eps1``).  ``None``: Dinkelbach to ``|F| <= eps2``.
     resume : bool
-        Trust-radius memory across visits: each visit stores the radius of
-        its last round in ``meta["p4_delta_end"]`` of the returned design
-        (m), and the next visit starts at ``min(delta0, 2 p4_delta_end)``
-        instead of ``delta0``; within a visit an accepted round whose step
-        reached the radius doubles it again (at most ``delta0``).  A visit
-        that restarted at ``delta0`` after the radius had shrunk spent
-        solves on steps the acceptance rule then rejected.  ``False``: every
-        visit starts at ``delta0`` and the radius only shrinks.
+        Trust-radius memory: a visit stores its last radius in ``meta["p4_delta_end"]``
+        (m) and the next starts at ``min(delta0, 2 p4_delta_end)``; an accepted round
+        whose step reached the radius doubles it (at most ``delta0``).  ``False``:
+        every visit starts at ``delta0`` and the radius only shrinks.
     objective_scale : float, optional
         Factor on the model's objective for the solver; default
         :data:`OBJECTIVE_SCALE` (accurate near a Dinkelbach fixed point).
     dpp : bool
-        ``True`` (default): the visit's (P4.5) is compiled once and each round sets
-        its parameters; ``False``: rebuilt with constants at every round.  The same
-        problem, solved alike to the solver's tolerance (not bit for bit).
+        ``True`` (default): (P4.5) compiled once per process and setup (see
+        :func:`build_p45_model`), each round sets its parameters; ``False``: rebuilt
+        with constants at every round.  The same problem, to the solver's tolerance.
 
     Returns
     -------
@@ -586,6 +585,9 @@ def solve_p4(design: Design, params: Params, ue: np.ndarray, objective: str = "m
                 break
     else:
         info["stop"] = info["stop"] or f"max_rounds = {max_rounds}"
+    if model.key is not None:
+        _P45_MODELS.give(model.key, model.core)
+    info["model_cached"] = model.cached
     if best is design:
         status = f"{status}; no improvement, input design returned"
     elif resume:
