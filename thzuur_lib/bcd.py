@@ -41,12 +41,16 @@ from .metrics import evaluate
 from .params import Params
 
 __all__ = ["run_sequential", "run_max_improvement", "iteration_record", "TIGHT_OPTIONS",
-           "LOOSE_OPTIONS",
-           "check_block_options"]
+           "LOOSE_OPTIONS", "P1_STALL_TOL", "check_block_options"]
+
+#: Stall rule of (P1) inside the drivers: a solve whose best rounding rises by less than
+#: 1e-4 (relative, a tenth of the default ``eps1``) counts as no progress (the block's
+#: own default, 1e-5, let a visit go on for ten solves that gained 1e-4 in all).
+P1_STALL_TOL = 1e-4
 
 #: Block options of the *tight* phase (see the module docstring): (P1) waits four
 #: non-improving solves instead of three, (P4) stalls at a 0.02 % rise instead of 0.2 %.
-TIGHT_OPTIONS = {"p1": {"patience": 4}, "p4": {"stall_tol": 2e-4}}
+TIGHT_OPTIONS = {"p1": {"patience": 4, "stall_tol": P1_STALL_TOL}, "p4": {"stall_tol": 2e-4}}
 
 #: Block options of the *loose* phase: (P4) hands its objective to the solver unscaled
 #: (``objective_scale=1``; its own default, used in the tight phase and by a block run
@@ -58,7 +62,7 @@ TIGHT_OPTIONS = {"p1": {"patience": 4}, "p4": {"stall_tol": 2e-4}}
 #: 85, 79 and 63 solves against 97, 91 and 120).  Block ascent on a non-convex problem
 #: ends at a point that depends on the route, and the looser early steps led to
 #: better end points on most drops tried.
-LOOSE_OPTIONS = {"p4": {"objective_scale": 1.0}}
+LOOSE_OPTIONS = {"p1": {"stall_tol": P1_STALL_TOL}, "p4": {"objective_scale": 1.0}}
 
 
 def _options(b: str, opts: dict, tight: bool, tight_options: dict, loose_options: dict) -> dict:
