@@ -44,7 +44,7 @@ def main(argv=None) -> int:
     chain = {"p1": p1_schedule_power.P1_ATTEMPTS, "p4": p4_trajectory.P4_ATTEMPTS}[args.block]
     name, solver, lib_opts = chain[0]
     switch = lib_opts.get("min_switch_step_length", CLARABEL_DEFAULT_SWITCH)
-    other = switch and 0.0 or CLARABEL_DEFAULT_SWITCH
+    other = CLARABEL_DEFAULT_SWITCH if switch == 0 else 0.0
     other_opts = {**lib_opts, "min_switch_step_length": other}
     rows = []
     library_solve = _solver.solve_problem
