@@ -55,12 +55,11 @@ def main(argv=None) -> int:
         t0 = time.perf_counter()
         prob.solve(solver=solver, warm_start=False, **other_opts)
         alt = (prob.status, prob.solver_stats.num_iters, time.perf_counter() - t0, prob.value)
-        # the library's own solve last, so that the run keeps its own route
-        t0 = time.perf_counter()
-        prob.solve(solver=solver, warm_start=False, **lib_opts)
-        lib = (prob.status, prob.solver_stats.num_iters, time.perf_counter() - t0, prob.value)
-        rows.append((lib, alt))
-        return library_solve(prob, attempts, accept)
+        # the library's own solve last, so that the run keeps its own route (the
+        # iterations are those of the attempt that answered, nearly always the first)
+        info = library_solve(prob, attempts, accept)
+        rows.append(((info.status, prob.solver_stats.num_iters, info.wall_s, prob.value), alt))
+        return info
 
     _solver.solve_problem = both
     try:

@@ -323,8 +323,10 @@ class ModelCache:
     """Compiled models of one block in this process, least recently used dropped first.
 
     :meth:`take` removes the model for ``key`` (``None`` if there is none) and
-    :meth:`give` puts one back, so a model in use is never handed to a second caller
-    (MSEE-MI runs its blocks in threads).
+    :meth:`give` puts one back.  A block that gives its model back only at the end of
+    a visit ((P4)) never shares it with a second caller; (P1), which gives it back at
+    once, relies on one (P1) at a time per process (MSEE-MI's threads run different
+    blocks).
     """
 
     def __init__(self, size: int = 8):

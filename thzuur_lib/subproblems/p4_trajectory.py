@@ -160,7 +160,6 @@ class P45Model:
     dpp: bool = False
     assemble: object = None
     key: tuple | None = None
-    core: tuple | None = None
     cached: bool = False
 
     def _set(self, **values) -> None:
@@ -307,7 +306,7 @@ def build_p45_model(design: Design, params: Params, ue: np.ndarray,
                          None if key is not None else nn, w_max)
     problem, var, par, assemble = core
     model = P45Model(problem, var, par, pairs, objective, consts, dpp=dpp, assemble=assemble,
-                     key=key, core=core, cached=cached)
+                     key=key, cached=cached)
     if M:
         model._set(**visit)
     lam = exact_ratio(design, p, ue)[2] if objective == "msee" else 0.0
@@ -586,7 +585,8 @@ def solve_p4(design: Design, params: Params, ue: np.ndarray, objective: str = "m
     else:
         info["stop"] = info["stop"] or f"max_rounds = {max_rounds}"
     if model.key is not None:
-        _P45_MODELS.give(model.key, model.core)
+        _P45_MODELS.give(model.key, (model.problem, model.variables, model.par,
+                                     model.assemble))
     info["model_cached"] = model.cached
     if best is design:
         status = f"{status}; no improvement, input design returned"
