@@ -25,7 +25,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from bench_schemes import machine  # noqa: E402
 
-from thzuur_lib import Params, run_scheme, user_positions  # noqa: E402
+from thzuur_lib import Params, bcd, run_scheme, user_positions  # noqa: E402
 from thzuur_lib import solver as _solver  # noqa: E402
 from thzuur_lib.subproblems import p1_schedule_power, p4_trajectory  # noqa: E402
 
@@ -41,19 +41,22 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     warnings.filterwarnings("ignore", message="Solution may be inaccurate")
 
-    chain = {"p1": p1_schedule_power.P1_ATTEMPTS, "p4": p4_trajectory.P4_ATTEMPTS}[args.block]
-    name, solver, lib_opts = chain[0]
-    switch = lib_opts.get("min_switch_step_length", CLARABEL_DEFAULT_SWITCH)
+    # the block's chains: (P4) has a second one for the drivers' loose phase (gap_tol)
+    chains = {"p1": (p1_schedule_power.P1_ATTEMPTS,),
+              "p4": (p4_trajectory.P4_ATTEMPTS,
+                     _solver.gap_attempts(bcd.LOOSE_OPTIONS["p4"]["gap_tol"]))}[args.block]
+    switch = chains[0][0][2].get("min_switch_step_length", CLARABEL_DEFAULT_SWITCH)
     other = CLARABEL_DEFAULT_SWITCH if switch == 0 else 0.0
-    other_opts = {**lib_opts, "min_switch_step_length": other}
     rows = []
     library_solve = _solver.solve_problem
 
     def both(prob, attempts=_solver.ATTEMPTS, accept=None):
-        if attempts is not chain:
+        if not any(attempts is c for c in chains):
             return library_solve(prob, attempts, accept)
+        _, solver, lib_opts = attempts[0]
         t0 = time.perf_counter()
-        prob.solve(solver=solver, warm_start=False, **other_opts)
+        prob.solve(solver=solver, warm_start=False,
+                   **{**lib_opts, "min_switch_step_length": other})
         alt = (prob.status, prob.solver_stats.num_iters, time.perf_counter() - t0, prob.value)
         # the library's own solve last, so that the run keeps its own route (the
         # iterations are those of the attempt that answered, nearly always the first)

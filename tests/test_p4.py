@@ -267,3 +267,56 @@ def test_model_optimum_is_not_below_a_converged_point():
     sol = solver_mod.solve_problem(model.problem, attempts=P4_ATTEMPTS)
     assert sol.status == cp.OPTIMAL
     assert float(model.variables["psi"].value) - lam * float(model.variables["omega"].value) > -1e-6
+
+
+def test_gap_tol_reaches_clarabel_and_stops_it_earlier(small, monkeypatch):
+    """``gap_tol`` sets the first attempt's gap tolerances (the drivers' loose phase uses
+    1e-5); on one model the looser test stops on the same path, no later, at an optimum
+    within about the tolerance; values outside (0, 1) are refused."""
+    p, ue, d = small
+    loose, tight = solver_mod.gap_attempts(1e-5), solver_mod.gap_attempts(1e-6)
+    assert loose[0][0] == "clarabel-gap1e-5" and tight[0][0] == "clarabel-gap1e-6"
+    assert loose[0][2]["tol_gap_abs"] == loose[0][2]["tol_gap_rel"] == 1e-5
+    assert solver_mod.gap_attempts(1e-5) is loose            # one chain per value
+    seen = []
+    real = solver_mod.solve_problem
+
+    def spy(prob, attempts=solver_mod.ATTEMPTS, accept=None):
+        seen.append(attempts)
+        return real(prob, attempts, accept)
+
+    monkeypatch.setattr(solver_mod, "solve_problem", spy)
+    prop = solve_p4(d, p, ue, max_rounds=2, gap_tol=1e-5, objective_scale=1.0)
+    assert seen and all(a is loose for a in seen)
+    assert prop.info["attempts"][0] == "clarabel-gap1e-5"
+    monkeypatch.setattr(solver_mod, "solve_problem", real)
+    model = build_p45_model(d, p, ue, objective_scale=1.0)
+    out = []
+    for chain in (tight, loose):
+        sol = solver_mod.solve_problem(model.problem, attempts=chain)
+        assert sol.status == cp.OPTIMAL
+        out.append((model.problem.solver_stats.num_iters, model.problem.value))
+    assert out[1][0] <= out[0][0]
+    assert out[1][1] == pytest.approx(out[0][1], abs=1e-4)
+    for bad in (0.0, -1e-5, 1.0):
+        with pytest.raises(ValueError, match="gap_tol"):
+            solve_p4(d, p, ue, gap_tol=bad)
+
+
+def test_the_drivers_loose_phase_passes_the_looser_gap(small, monkeypatch):
+    """Inside the drivers, a (P4) visit before the tight phase gets ``gap_tol=1e-5`` and the
+    unscaled objective; a tight visit gets the block's defaults for both."""
+    from thzuur_lib import bcd
+    from thzuur_lib.blocks import BlockProposal
+    p, ue, d = small
+    seen = []
+
+    def fake_p4(design, params, ue, objective="msee", **kw):
+        seen.append(kw)
+        return BlockProposal(design=design, status="optimal")
+
+    blocks = {**bcd._blocks(), "p4": fake_p4}
+    monkeypatch.setattr(bcd, "_blocks", lambda: blocks)
+    bcd.run_sequential(d, p, ue, ["p4"])      # a pass with no gain: loose, then tight, stop
+    assert [(k.get("gap_tol"), k.get("objective_scale")) for k in seen] == [(1e-5, 1.0),
+                                                                            (None, None)]

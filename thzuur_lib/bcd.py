@@ -61,8 +61,14 @@ TIGHT_OPTIONS = {"p1": {"patience": 4, "stall_tol": P1_STALL_TOL}, "p4": {"stall
 #: unscaled throughout; with the scale in the tight phase only: 48.60, 47.31, 46.71, in
 #: 85, 79 and 63 solves against 97, 91 and 120).  Block ascent on a non-convex problem
 #: ends at a point that depends on the route, and the looser early steps led to
-#: better end points on most drops tried.
-LOOSE_OPTIONS = {"p1": {"stall_tol": P1_STALL_TOL}, "p4": {"objective_scale": 1.0}}
+#: better end points on most drops tried.  (P4) also stops Clarabel at a duality gap of
+#: 1e-5 instead of 1e-6 (``gap_tol``): the unscaled objective is near 0 at the optimum, so
+#: the gap test is an absolute one, and about 8 of the 40 interior-point iterations of a
+#: loose (P4.5) solve only took the gap from 1e-5 to 1e-6.  MSEE-Seq on the paper drop and
+#: seeds 0 to 9, both settings alternated in one process: 65.8 s against 72.0 s, and a
+#: mean MSEE of 99.62 % of the reference (c8c8c05) against 99.48 %.
+LOOSE_OPTIONS = {"p1": {"stall_tol": P1_STALL_TOL},
+                 "p4": {"objective_scale": 1.0, "gap_tol": 1e-5}}
 
 
 def _options(b: str, opts: dict, tight: bool, tight_options: dict, loose_options: dict) -> dict:

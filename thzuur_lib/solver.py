@@ -47,7 +47,7 @@ from cvxpy.reductions.dcp2cone.cone_matrix_stuffing import ParamConeProg
 from cvxpy.reductions.solvers.conic_solvers.clarabel_conif import CLARABEL as _CvxpyClarabel
 
 __all__ = ["SolveInfo", "solve_problem", "ATTEMPTS", "CLARABEL_BASE", "quiet_inaccurate",
-           "Clarabel", "CLARABEL"]
+           "Clarabel", "CLARABEL", "gap_attempts"]
 
 
 def _spacing_rows(spacing: int, streak: int, num_blocks: int, offset: int) -> np.ndarray:
@@ -155,6 +155,22 @@ ATTEMPTS = (
                                        "tol_gap_abs": 1e-7, "tol_gap_rel": 1e-7, "tol_feas": 1e-7}),
     ("scs", cp.SCS, {"max_iters": 5000, "eps_abs": 1e-6, "eps_rel": 1e-6}),
 )
+
+
+@functools.lru_cache(maxsize=None)
+def gap_attempts(gap_tol: float, **settings) -> tuple:
+    """Clarabel at the duality-gap tolerance ``gap_tol``, then robust Clarabel (no SCS).
+
+    The chain of blocks (P1) and (P4): the first attempt, named ``clarabel-gap<tol>``
+    (``clarabel-gap1e-6``), sets ``tol_gap_abs = tol_gap_rel = gap_tol`` and the Clarabel
+    ``settings`` on top of :data:`CLARABEL_BASE`; the second is ``ATTEMPTS[1]``.  One
+    tuple per set of arguments (cached), so a chain can be told by identity.
+    """
+    if not 0.0 < gap_tol < 1.0:
+        raise ValueError(f"gap_tol must be in (0, 1), got {gap_tol!r}")
+    name = f"clarabel-gap{gap_tol:.0e}".replace("e-0", "e-")
+    return ((name, CLARABEL, {**CLARABEL_BASE, "tol_gap_abs": gap_tol, "tol_gap_rel": gap_tol,
+                              **settings}), ATTEMPTS[1])
 
 
 @dataclass

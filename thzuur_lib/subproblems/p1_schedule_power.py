@@ -92,10 +92,7 @@ MU_RESTART = 1e-3
 #: on (P1.2) it then crept on with steps of 1e-2 for up to 100 more iterations at a gap
 #: it had already reached, to stop ``AlmostSolved``.  Measured by solving every (P1.2)
 #: of one MSEE-Seq run on the paper drop both ways (``benchmarks/bench_p1_solver.py``).
-P1_ATTEMPTS = (("clarabel-gap1e-6", _solver.CLARABEL, {**_solver.CLARABEL_BASE,
-                                                   "tol_gap_abs": 1e-6, "tol_gap_rel": 1e-6,
-                                                   "min_switch_step_length": 0.0}),
-               _solver.ATTEMPTS[1])
+P1_ATTEMPTS = _solver.gap_attempts(1e-6, min_switch_step_length=0.0)
 
 
 # ---------------------------------------------------------------- coefficients

@@ -60,7 +60,7 @@ the model with constants at every round).  The affine bounds' coefficients are r
 off the :mod:`~thzuur_lib.bounds` functions (:func:`~.common.affine_coefficients`).
 
 Solver.  The block passes its own chain :data:`P4_ATTEMPTS` (Clarabel at a gap
-of 1e-6, then robust Clarabel; no SCS) and scales the objective by
+of 1e-6, or ``gap_tol``, then robust Clarabel; no SCS) and scales the objective by
 :data:`OBJECTIVE_SCALE`; the comments there give the measurements.  A round
 that both attempts fail is handled like a rejected one (trust radius halved,
 at most two failures in a row).
@@ -94,10 +94,9 @@ __all__ = ["solve_p4", "build_p45_model", "P45Model", "exact_ratio", "P4_ATTEMPT
 #: Dinkelbach fixed point ``psi - lambda omega`` tends to 0 and the default gap test
 #: (1e-8) was rarely met (``AlmostSolved`` at about 5e-7; the chain then spent 30 to 50 s
 #: a round in robust Clarabel and SCS).  No SCS: on seed 3, MSEE-MI, it took about 7 s
-#: for a round that the acceptance rule rejected.
-P4_ATTEMPTS = (("clarabel-gap1e-6", _solver.CLARABEL, {**_solver.CLARABEL_BASE,
-                                                   "tol_gap_abs": 1e-6, "tol_gap_rel": 1e-6}),
-               _solver.ATTEMPTS[1])
+#: for a round that the acceptance rule rejected.  Far from a fixed point 1e-5 is
+#: enough (the drivers' loose phase, :data:`~thzuur_lib.bcd.LOOSE_OPTIONS`).
+P4_ATTEMPTS = _solver.gap_attempts(1e-6)
 
 #: Factor on the objective ``psi - lambda omega`` handed to the solver (same optimum).
 #: Near a Dinkelbach fixed point the objective is about 1e-3, the constraints carry 1
@@ -139,8 +138,8 @@ class P45Model:
     ----------
     problem : cvxpy.Problem
     variables : dict of cvxpy.Variable (``psi, omega, mu, q, v, s, r, w, u`` and the
-        exponential-cone slacks ``xr, tr, Sr, xw, tw, Sw``) and the expression
-        the expressions ``pair_rate`` (the bound of each pair's secrecy rate, one entry per
+        exponential-cone slacks ``xr, tr, Sr, xw, tw, Sw``) and the expressions
+        ``pair_rate`` (the bound of each pair's secrecy rate, one entry per
         pair) and ``rate`` (the left side of (48c), one entry per user, bps/Hz); the DPP
         model has the slack ``x <= pair_rate`` and ``rate = A_on @ x``
     par : dict of cvxpy.Parameter (expansion-point coefficients, ``lam``, ``q0``, ``delta``,
@@ -429,7 +428,7 @@ def solve_p4(design: Design, params: Params, ue: np.ndarray, objective: str = "m
              max_rounds: int = 15, eps2: float | None = None, delta0: float = 5.0,
              delta_min: float = 0.05, tol: float = 1e-4, stall_tol: float | None = 2e-3,
              resume: bool = True, objective_scale: float | None = None,
-             dpp: bool = True) -> BlockProposal:
+             dpp: bool = True, gap_tol: float = 1e-6) -> BlockProposal:
     """Block (P4): Dinkelbach's method (Algorithm 1) on (P4.5), with a trust region.
 
     Parameters
@@ -468,6 +467,8 @@ def solve_p4(design: Design, params: Params, ue: np.ndarray, objective: str = "m
         ``True`` (default): (P4.5) compiled once per process and setup (see
         :func:`build_p45_model`), each round sets its parameters; ``False``: rebuilt
         with constants at every round.  The same problem, to the solver's tolerance.
+    gap_tol : float
+        Clarabel's duality-gap tolerance, absolute and relative (first attempt).
 
     Returns
     -------
@@ -478,6 +479,7 @@ def solve_p4(design: Design, params: Params, ue: np.ndarray, objective: str = "m
         acceptance, solver status and times, and the compile time.
     """
     t_start = time.perf_counter()
+    attempts = _solver.gap_attempts(float(gap_tol))        # ValueError outside (0, 1)
     eps2 = params.eps2 if eps2 is None else float(eps2)
     p = params
     masr0, pf0, lam0 = exact_ratio(design, p, ue)
@@ -509,7 +511,7 @@ def solve_p4(design: Design, params: Params, ue: np.ndarray, objective: str = "m
         tr = time.perf_counter()
         model.set_point(cur.q, cur.v, lam, delta, p, ue)
         try:
-            sol = _solver.solve_problem(model.problem, attempts=P4_ATTEMPTS)
+            sol = _solver.solve_problem(model.problem, attempts=attempts)
         except Exception as exc:  # cvxpy errors: stop, keep the best so far
             status = f"error: {type(exc).__name__}: {str(exc)[:120]}"
             info["statuses"].append(status)
