@@ -63,10 +63,12 @@ TIGHT_OPTIONS = {"p1": {"patience": 4, "stall_tol": P1_STALL_TOL}, "p4": {"stall
 #: ends at a point that depends on the route, and the looser early steps led to
 #: better end points on most drops tried.  (P4) also stops Clarabel at a duality gap of
 #: 1e-5 instead of 1e-6 (``gap_tol``): the unscaled objective is near 0 at the optimum, so
-#: the gap test is an absolute one, and about 8 of the 40 interior-point iterations of a
-#: loose (P4.5) solve only took the gap from 1e-5 to 1e-6.  MSEE-Seq on the paper drop and
-#: seeds 0 to 9, both settings alternated in one process: 65.8 s against 72.0 s, and a
-#: mean MSEE of 99.62 % of the reference (c8c8c05) against 99.48 %.
+#: the gap test is an absolute one, and the last 5 to 10 of the 30 to 45 interior-point
+#: iterations of a loose (P4.5) solve only took the gap from 1e-5 to 1e-6 (the P4 chapter
+#: measures one).  ``bench_schemes.py --against 6741c85 --seeds 0-9`` (paper drop and ten
+#: seeds): MSEE-Seq 67.1 s against 72.9 s, MSEE-MI 82.8 against 95.1 s, MASR-Seq 55.7
+#: against 58.8 s; mean MSEE of 99.64 % (MSEE-Seq) and 99.53 % (MSEE-MI) of the
+#: reference c8c8c05 on the seeds, against 99.46 % and 99.19 %.
 LOOSE_OPTIONS = {"p1": {"stall_tol": P1_STALL_TOL},
                  "p4": {"objective_scale": 1.0, "gap_tol": 1e-5}}
 
