@@ -428,7 +428,7 @@ def solve_p4(design: Design, params: Params, ue: np.ndarray, objective: str = "m
              max_rounds: int = 15, eps2: float | None = None, delta0: float = 5.0,
              delta_min: float = 0.05, tol: float = 1e-4, stall_tol: float | None = 2e-3,
              resume: bool = True, objective_scale: float | None = None,
-             dpp: bool = True, gap_tol: float = 1e-6) -> BlockProposal:
+             dpp: bool = True, gap_tol: float | None = None) -> BlockProposal:
     """Block (P4): Dinkelbach's method (Algorithm 1) on (P4.5), with a trust region.
 
     Parameters
@@ -467,8 +467,9 @@ def solve_p4(design: Design, params: Params, ue: np.ndarray, objective: str = "m
         ``True`` (default): (P4.5) compiled once per process and setup (see
         :func:`build_p45_model`), each round sets its parameters; ``False``: rebuilt
         with constants at every round.  The same problem, to the solver's tolerance.
-    gap_tol : float
-        Clarabel's duality-gap tolerance, absolute and relative (first attempt).
+    gap_tol : float, optional
+        Clarabel's duality-gap tolerance, absolute and relative, of the first attempt;
+        default that of :data:`P4_ATTEMPTS` (1e-6).
 
     Returns
     -------
@@ -479,7 +480,7 @@ def solve_p4(design: Design, params: Params, ue: np.ndarray, objective: str = "m
         acceptance, solver status and times, and the compile time.
     """
     t_start = time.perf_counter()
-    attempts = _solver.gap_attempts(float(gap_tol))        # ValueError outside (0, 1)
+    attempts = P4_ATTEMPTS if gap_tol is None else _solver.gap_attempts(float(gap_tol))
     eps2 = params.eps2 if eps2 is None else float(eps2)
     p = params
     masr0, pf0, lam0 = exact_ratio(design, p, ue)
