@@ -57,14 +57,16 @@ def counting_solve(self, *a, **k):
 cp.Problem.solve = counting_solve
 import thzuur_lib as tl
 assert tl.__file__.startswith(src), (tl.__file__, src)
-params = tl.Params()
+options = spec.get("options") or {}
 out = []
 for drop in spec["drops"]:
-    ue = tl.paper_drop(params) if drop == "paper" else tl.random_drop(params, int(drop))
+    where, _, pave = str(drop).partition("@")
+    params = tl.Params().with_network_power(float(pave)) if pave else tl.Params()
+    ue = tl.paper_drop(params) if where == "paper" else tl.random_drop(params, int(where))
     for name in spec["schemes"]:
         count["n"] = 0
         t0 = time.perf_counter()
-        res = tl.run_scheme(name, params, ue)
+        res = tl.run_scheme(name, params, ue, **({"block_options": options} if options else {}))
         wall = time.perf_counter() - t0
         solves = count["n"]
         if solves == 0 and res.records:
@@ -75,6 +77,7 @@ for drop in spec["drops"]:
                          for r in res.records for st in r.get("steps", []))
         out.append({"drop": drop, "scheme": name, "wall_s": wall, "solves": solves,
                     "iterations": len(res.msee_history) - 1,
+                    "blocks": [rec["block"] for rec in res.records],
                     "design": res.design.to_dict(), "ue": [list(map(float, u)) for u in ue]})
         print(json.dumps({"progress": f"{drop} {name} {wall:.1f} s"}), file=sys.stderr, flush=True)
 with open(result_file, "w") as fh:
@@ -145,8 +148,8 @@ def judge(rows: list) -> list:
     """Exact metrics and C1-C14 of every returned design, with the current library."""
     import numpy as np
     import thzuur_lib as tl
-    params = tl.Params()
     for r in rows:
+        params = drop_params(tl, r["drop"])
         d = tl.Design.from_dict(r.pop("design"))
         ue = np.asarray(r["ue"])
         m = tl.evaluate(d, params, ue)
@@ -154,6 +157,21 @@ def judge(rows: list) -> list:
         r.update(msee=m.msee, masr=m.masr, afpc=m.afpc, feasible=bool(rep.feasible),
                  failed=rep.failed())
     return rows
+
+
+def drop_params(tl, drop):
+    """The parameters of a drop spec: the defaults, or ``with_network_power(P)`` for ``X@P``."""
+    _, _, pave = str(drop).partition("@")
+    return tl.Params().with_network_power(float(pave)) if pave else tl.Params()
+
+
+#: Named drop sets (``--sets``).  ``seeds`` and ``angles`` are both drops of
+#: ``thzuur_lib.random_drop`` (users uniform in area over the ring, at uniformly random
+#: angles); ``angles`` is the second set, added by issue 24: its seed 12 is a drop on
+#: which MSEE-MI once never chose (P1).  ``pave`` is the paper drop at other network
+#: powers (the p_ave sweep of Fig. 9), where the schedule and the user budgets matter.
+DROP_SETS = {"paper": ["paper"], "seeds": list(range(10)), "angles": list(range(10, 20)),
+             "pave": ["paper@2", "paper@4", "paper@8"]}
 
 
 def parse_seeds(text: str | None) -> list:
@@ -166,6 +184,37 @@ def parse_seeds(text: str | None) -> list:
             out += list(range(int(a), int(b) + 1))
         else:
             out.append(int(part))
+    return out
+
+
+def drop_set(drop) -> str:
+    """The name of the :data:`DROP_SETS` set that holds ``drop`` ("other" for none)."""
+    for name, members in DROP_SETS.items():
+        if drop in members or str(drop) in map(str, members):
+            return name
+    return "other"
+
+
+def set_means(c: dict, f: dict, schemes: list, drops: list) -> dict:
+    """Per drop set and scheme: mean value (current, ref), mean of current/ref in %, lowest."""
+    out = {}
+    print(f"\n{'set':>7} {'scheme':>10} | {'drops':>5} {'mean now':>9} {'mean ref':>9} "
+          f"{'mean %':>7} {'lowest %':>8} {'wall now':>8} {'wall ref':>8}")
+    for name in dict.fromkeys(drop_set(d) for d in drops):
+        ds = [str(d) for d in drops if drop_set(d) == name]
+        for s in schemes:
+            val = (lambda x: x["masr"]) if s == "masr-seq" else (lambda x: x["msee"])
+            now = [val(c[(d, s)]) for d in ds]
+            then = [val(f[(d, s)]) for d in ds]
+            pct = [100 * a / b for a, b in zip(now, then)]
+            ent = {"drops": ds, "mean_current": sum(now) / len(ds), "mean_ref": sum(then) / len(ds),
+                   "mean_pct": sum(pct) / len(ds), "lowest_pct": min(pct),
+                   "wall_current_s": sum(c[(d, s)]["wall_s"] for d in ds),
+                   "wall_ref_s": sum(f[(d, s)]["wall_s"] for d in ds)}
+            out.setdefault(name, {})[s] = ent
+            print(f"{name:>7} {s:>10} | {len(ds):5d} {ent['mean_current']:9.3f} {ent['mean_ref']:9.3f} "
+                  f"{ent['mean_pct']:7.2f} {ent['lowest_pct']:8.2f} {ent['wall_current_s']:8.1f} "
+                  f"{ent['wall_ref_s']:8.1f}")
     return out
 
 
@@ -233,6 +282,8 @@ def table(cur: list, ref: list | None, schemes: list, drops: list) -> dict:
                        solves_current=sol_c, solves_ref=sol_b)
         print(f"everything: current {tot_c:.1f} s / {sol_c} solves, ref {tot_b:.1f} s / {sol_b} "
               f"solves: speed-up {tot_b / tot_c:.2f}x, {sol_b / max(sol_c, 1):.2f}x fewer solves")
+    if ref:
+        summary["per_set"] = set_means(c, f, schemes, drops)
     print(f"all current designs feasible (C1-C14): {all(r['feasible'] for r in cur)}")
     if ref:
         print(f"all ref designs feasible (C1-C14):     {all(r['feasible'] for r in ref)}")
@@ -245,20 +296,32 @@ def main(argv=None) -> int:
     ap.add_argument("--against", default=None, metavar="REF", help="git ref to compare with")
     ap.add_argument("--seeds", default=None, help="also seeded drops, e.g. 0-9 or 0,3,5")
     ap.add_argument("--no-paper", action="store_true", help="leave the paper drop out")
+    ap.add_argument("--sets", default=None,
+                    help="named drop sets, comma-separated: " + ", ".join(
+                        f"{k} ({', '.join(map(str, v[:3]))}{', ...' if len(v) > 3 else ''})"
+                        for k, v in DROP_SETS.items()) + "; replaces the paper drop default")
+    ap.add_argument("--options", default=None, metavar="JSON",
+                    help='block options for the current code\'s runs, e.g. \'{"p1": {"patience": null}}\'')
     ap.add_argument("--ref-json", default=None, help="reuse the ref results of an earlier --json")
     ap.add_argument("--ref-only", action="store_true",
                     help="run only REF (to save its results for a later --ref-json)")
     ap.add_argument("--json", default=None, metavar="OUT")
     args = ap.parse_args(argv)
     schemes = [s.strip() for s in args.schemes.split(",") if s.strip()]
-    drops = ([] if args.no_paper else ["paper"]) + parse_seeds(args.seeds)
+    drops = ([] if args.no_paper or args.sets else ["paper"]) + parse_seeds(args.seeds)
+    for name in (args.sets or "").split(","):
+        if name.strip():
+            if name.strip() not in DROP_SETS:
+                ap.error(f"unknown drop set {name!r}; choose from {', '.join(DROP_SETS)}")
+            drops += [d for d in DROP_SETS[name.strip()] if d not in drops]
+    options = json.loads(args.options) if args.options else None
     if not drops:
         ap.error("no drop to run: give --seeds or drop --no-paper")
     if args.json:
         Path(args.json).resolve().parent.mkdir(parents=True, exist_ok=True)
     info = {"machine": machine(), "head": git("rev-parse", "HEAD"),
             "dirty": bool(git("status", "--porcelain", "--untracked-files=no")),
-            "schemes": schemes, "drops": drops}
+            "schemes": schemes, "drops": drops, "options": options}
     ref_rows = None
     want = [(str(d), sc) for d in drops for sc in schemes]
     if args.ref_json:
@@ -283,7 +346,7 @@ def main(argv=None) -> int:
             ap.error("--ref-only needs --against")
         Path(args.json or "ref.json").write_text(json.dumps({"info": info, "ref": ref_rows}, indent=1))
         return 0
-    cur_rows = judge(run_tree(ROOT, schemes, drops, "current"))
+    cur_rows = judge(run_tree(ROOT, schemes, drops, "current", options=options))
     print(f"machine: {json.dumps(info['machine'])}")
     summary = table(cur_rows, ref_rows, schemes, drops)
     if args.json:

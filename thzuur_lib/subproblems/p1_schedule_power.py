@@ -48,9 +48,11 @@ the linearised penalty and ``mu``.  The model is DPP, and
 :func:`p1_model_for` keeps one per process and shape, so cvxpy compiles it
 once per process, not once per visit.
 
-Inexact steps (see :func:`solve_p1`): a visit stops once its rounded
-iterates stop improving (``patience``), and the next visit resumes the
-penalty continuation near the price where this one ended (``resume``).
+Inexact steps (see :func:`solve_p1`): a visit stops early once its rounded
+iterates stop improving (``patience``) or, once its penalty continuation runs,
+as soon as they have caught up with the relaxation (``lead_tol``); and the
+next visit resumes the penalty continuation near the price where this one
+ended (``resume``).
 """
 from __future__ import annotations
 
@@ -310,6 +312,7 @@ def solve_p1(design: Design, params: Params, ue: np.ndarray, objective: str = "m
              max_iter: int = 30, mu0: float = 3e-3, mu_factor: float = 3.0,
              bin_tol: float = 1e-3, patience: int | None = 3, stall_tol: float = 1e-5,
              resume: bool = True, resume_steps: int = 2, mu_resume: float = 0.03,
+             lead_tol: float | None = 1e-3,
              ) -> BlockProposal:
     """Block (P1): penalty SCA over (zt, pt), then round and repair.
 
@@ -337,17 +340,29 @@ def solve_p1(design: Design, params: Params, ue: np.ndarray, objective: str = "m
     bin_tol : float
         The relaxed schedule counts as binary when ``max min(zt, 1 - zt) < bin_tol``.
     patience : int or None
-        Inexact block step: stop once the best exact objective of the rounded
-        iterates has not risen by more than ``stall_tol`` (relative) for
-        ``patience`` solves in a row.  ``None`` runs the full penalty
-        continuation down to ``bin_tol``.  Measured on the paper drop with
-        MSEE-Seq: after the first visit, the relaxed schedule of (P1.2)
-        spreads to time shares near 0.5 and every gain of the block comes
-        from the first one to four iterates (the SCA step at the current
-        schedule); the rest of the continuation only drives ``mu`` up until
-        the schedule is binary again, and rounds back to the start.  The
-        next visit of the block resumes from the new point, so stopping
-        early loses nothing the loop cannot find again.
+        Inexact block step: while no rounding has caught up with the
+        relaxation (see ``lead_tol``), stop once the best exact objective of
+        the rounded iterates has not risen by more than ``stall_tol``
+        (relative) for ``patience`` solves in a row.  ``None`` runs the full
+        penalty continuation down to ``bin_tol`` (or ``max_iter``).
+    lead_tol : float or None
+        When the relaxation leads: the exact objective of the relaxed iterate
+        (fractional ``zeta``, time sharing) above the best rounding found by
+        more than ``lead_tol`` (relative).  The rounded values alone do not
+        say whether the block has more to give: from a good point the first
+        roundings of a spread relaxation fall below the start, and only the
+        penalty continuation, driving the relaxation to a binary schedule,
+        closes the gap.  So a solve that does not improve the best rounding
+        while the relaxation leads raises the price at once, and from then on
+        the visit takes one solve per price and stops as soon as the
+        relaxation no longer leads (the roundings have caught up: going on
+        could only push the relaxation down to them).  ``None`` is the rule
+        without the lead: stop after ``patience`` solves without a rise,
+        whatever the relaxation offers.  With it, MSEE-MI chose (P1) on drops
+        where it never did (the paper drop at p_ave = 4 W: 60.66 against
+        53.46 Mbit/J, 60.70 for the full continuation; random drop 12:
+        46.77 against 38.01) for about as many (P1) solves per run as before
+        (35 against 32, 29 against 28).
     stall_tol : float
         Relative rise of the best exact value that counts as progress.
     resume : bool
@@ -403,6 +418,7 @@ def solve_p1(design: Design, params: Params, ue: np.ndarray, objective: str = "m
     stop = "max_outer"
     binary_reached = False
     stalled = 0
+    raised = 0
     failures = 0
     for outer in range(max_outer):
         prev_obj = None
@@ -462,6 +478,15 @@ def solve_p1(design: Design, params: Params, ue: np.ndarray, objective: str = "m
                 best.update(design=cand, value=val, iter=it, model_t=t_val, repair=rep)
             zt0, pt0 = zt, pt
             if patience is not None:
+                leads = lead_tol is not None and relaxed_val > best["value"] * (1.0 + lead_tol)
+                if leads and (raised or not gained):
+                    # the relaxation still leads every rounding found: the continuation has
+                    # a gap to close, so the price rises now (one solve per price from here)
+                    raised += 1
+                    break
+                if raised:
+                    stop = "stalled: the roundings caught up with the relaxation"
+                    break
                 stalled = 0 if gained else stalled + 1
                 if stalled >= patience:
                     stop = "stalled"
@@ -469,7 +494,7 @@ def solve_p1(design: Design, params: Params, ue: np.ndarray, objective: str = "m
             if prev_obj is not None and abs(obj - prev_obj) <= tol * max(abs(prev_obj), 1e-12):
                 break
             prev_obj = obj
-        if stop == "stalled":
+        if stop.startswith("stalled"):
             break
         if stop == "solver_failure" or it >= max_iter:
             if stop != "solver_failure":
@@ -489,7 +514,7 @@ def solve_p1(design: Design, params: Params, ue: np.ndarray, objective: str = "m
                   if improved else design)
     info = {
         "start_value": start_value, "best_value": best["value"], "improved": bool(improved),
-        "best_iter": best["iter"], "iterations": it, "stop": stop,
+        "best_iter": best["iter"], "iterations": it, "stop": stop, "lead_raises": raised,
         "binary_reached": binary_reached,
         "relaxed_msee" if objective == "msee" else "relaxed_masr":
             (last["relaxed"] if last else None),
