@@ -189,3 +189,17 @@ def test_text_is_body_size_and_stays_on_the_figure(setup, draw):
             pb = patch.get_window_extent(renderer)
             tb = label[0].get_window_extent(renderer)
             assert pb.x0 - 1 <= tb.x0 and tb.x1 <= pb.x1 + 1, (patch.get_gid(), tb.bounds, pb.bounds)
+
+
+def test_scenario_symbols_name_the_served_user_and_the_two_distances(setup):
+    p, ue, d = setup
+    slot = 32
+    k = int(np.argmax(d.zeta[slot]))
+    fig = D.scenario_figure(p, ue, d.q, d.zeta, slot=slot, symbols=True)
+    words = [t.get_text() for t in texts(fig)]
+    assert f"UE{k + 1} $q_{{{k + 1}}}$" in words and "UAV at $q[n]$" in words
+    # d_ku sits beside the user-UAV link (within a few metres of its midpoint)
+    mid = 0.5 * (D.project(ue[k], 0.0) + D.project(d.q[slot], p.H))
+    assert np.linalg.norm(np.asarray(one(fig, "symbol-dku").get_position()) - mid) < 3.0
+    assert one(fig, "symbol-dbu").get_text() == "$d_{bu}[n]$"
+    assert not D.find(D.scenario_figure(p, ue, d.q, d.zeta, slot=slot), "symbol-dku")

@@ -106,7 +106,7 @@ def _ring(center, r, z, elev, azim, n=240):
 
 
 def scenario_figure(params: Params, ue, q=None, zeta=None, slot: int | None = None, *,
-                    elev: float = 28.0, azim: float = -20.0,
+                    elev: float = 28.0, azim: float = -20.0, symbols: bool = False,
                     width_in: float = COLUMN_IN):
     """The scenario in an oblique view: ring of users, BS, UAV at height H, the links.
 
@@ -132,6 +132,10 @@ def scenario_figure(params: Params, ue, q=None, zeta=None, slot: int | None = No
         Slot drawn (0-based), default a quarter of the way through ``q``.
     elev, azim : float
         Viewing angles, degrees (see :func:`project`).
+    symbols : bool
+        Also write the model's symbols: ``q_b``, ``q_k``, ``q[n]`` and the
+        distances ``d_ku[n]``, ``d_bu[n]`` on the links (``gid``
+        ``"symbol-dku"``, ``"symbol-dbu"``).
     width_in : float
         Figure width, inches.
 
@@ -208,7 +212,9 @@ def scenario_figure(params: Params, ue, q=None, zeta=None, slot: int | None = No
     if q is not None:
         path = project(q, H, **view)
         ax.plot(*path.T, "-", color=_BLUE, lw=1.2, alpha=0.55, gid="path", zorder=2)
-        i_top = int(np.argmax(path[:, 1]))
+        # the path's label: above its highest point that is not next to the UAV
+        far = np.linalg.norm(path - project(uav_xy, H, **view), axis=1) > 16.0
+        i_top = int(np.argmax(np.where(far, path[:, 1], -np.inf)))
         ax.text(path[i_top, 0], path[i_top, 1] + 0.5, "UAV path at height $H$", ha="center",
                 va="bottom", fontsize=TEXT_PT, color=_BLUE)
     pI = project(qI, H if q is not None else 0.0, **view)
@@ -218,15 +224,16 @@ def scenario_figure(params: Params, ue, q=None, zeta=None, slot: int | None = No
     # BS and users on the ground
     pb = project(qb, 0.0, **view)
     ax.plot(*pb, "ks", ms=10, gid="bs", zorder=5)
-    ax.text(pb[0] - 1.6, pb[1] - 0.4, "BS", fontsize=TEXT_PT, ha="right", va="top",
-            fontweight="bold")
+    ax.text(pb[0] - 1.6, pb[1] - 0.4, "BS $q_b$" if symbols else "BS", fontsize=TEXT_PT,
+            ha="right", va="top", fontweight="bold")
     pu = project(ue, 0.0, **view)
     ax.scatter(pu[:, 0], pu[:, 1], s=55, color=_RED, edgecolor="k", lw=0.6, gid="users",
                zorder=5)
     ax.scatter([pu[served, 0]], [pu[served, 1]], s=190, facecolor="none", edgecolor=_BLUE,
                lw=2.0, gid="served-user", zorder=6)
     for k, (x, y) in enumerate(pu, start=1):
-        ax.text(x, y - 1.2, f"UE{k}", fontsize=TEXT_PT, ha="center", va="top", color=_RED)
+        name = f"UE{k}" + (f" $q_{{{k}}}$" if symbols and k == served + 1 else "")
+        ax.text(x, y - 1.2, name, fontsize=TEXT_PT, ha="center", va="top", color=_RED)
 
     # the UAV at height H, its drop line and the height mark
     pv = project(uav_xy, H, **view)
@@ -236,15 +243,17 @@ def scenario_figure(params: Params, ue, q=None, zeta=None, slot: int | None = No
     h = ax.annotate("", xy=pv, xytext=pg, arrowprops=dict(arrowstyle="<->", color="k", lw=0.9,
                                                           shrinkA=0, shrinkB=0))
     h.set_gid("height")
-    ax.text(pg[0] + 0.9, 0.5 * (pg[1] + pv[1]), f"$H$ = {H:.0f} m", fontsize=TEXT_PT,
-            ha="left", va="center")
+    # the height's label on the drop line, on a white ground
+    ax.text(pg[0], pg[1] + 0.45 * (pv[1] - pg[1]), f"$H$ = {H:.0f} m", fontsize=TEXT_PT,
+            ha="center", va="center", zorder=9,
+            bbox=dict(boxstyle="round,pad=0.15", facecolor="white", edgecolor="none", alpha=0.9))
     for dx, dy in ((-1, -1), (-1, 1), (1, -1), (1, 1)):  # a small quadcopter
         ax.plot([pv[0], pv[0] + 1.1 * dx], [pv[1], pv[1] + 0.55 * dy], "-", color="k", lw=1.5,
                 zorder=7)
         ax.add_patch(_ellipse((pv[0] + 1.1 * dx, pv[1] + 0.55 * dy), 1.3, 0.45))
     ax.plot(*pv, "o", color="k", ms=6, gid="uav", zorder=8)
-    ax.text(pv[0], pv[1] + 1.5, "UAV: untrusted relay", fontsize=TEXT_PT, ha="center",
-            va="bottom", fontweight="bold")
+    ax.text(pv[0], pv[1] + 1.5, "UAV at $q[n]$" if symbols else "UAV: untrusted relay",
+            fontsize=TEXT_PT, ha="center", va="bottom", fontweight="bold")
 
     # the links of the two phases
     def link(start, end, gid, color, ls, rad):
@@ -258,6 +267,17 @@ def scenario_figure(params: Params, ue, q=None, zeta=None, slot: int | None = No
     link(pu[served], pv, "link-phase1", _BLUE, "-", 0.0)
     link(pb, pv, "link-jam", _RED, "--", 0.25)
     link(pv, pb, "link-phase2", _GREEN, "-", 0.25)
+    if symbols:
+        m1 = 0.5 * (pu[served] + pv)           # beside the link, on the side away from the BS
+        t = (pv - pu[served]) / (np.linalg.norm(pv - pu[served]) or 1.0)
+        nrm = np.array([-t[1], t[0]])
+        nrm = nrm if nrm @ (m1 - pb) >= 0 else -nrm
+        at = m1 + 1.2 * nrm
+        ax.text(at[0], at[1], "$d_{ku}[n]$", fontsize=TEXT_PT, color=_BLUE, gid="symbol-dku",
+                ha="left" if nrm[0] >= 0 else "right", va="bottom" if nrm[1] >= 0 else "top")
+        m2 = 0.5 * (pb + pv)
+        ax.text(m2[0] + 0.6, m2[1] - 1.6, "$d_{bu}[n]$", fontsize=TEXT_PT, ha="left",
+                va="top", gid="symbol-dbu")
 
     handles = [Line2D([], [], color=_BLUE, lw=2.0),
                Line2D([], [], color=_RED, lw=2.0, ls="--"),
