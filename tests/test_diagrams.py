@@ -203,3 +203,14 @@ def test_scenario_symbols_name_the_served_user_and_the_two_distances(setup):
     assert np.linalg.norm(np.asarray(one(fig, "symbol-dku").get_position()) - mid) < 3.0
     assert one(fig, "symbol-dbu").get_text() == "$d_{bu}[n]$"
     assert not D.find(D.scenario_figure(p, ue, d.q, d.zeta, slot=slot), "symbol-dku")
+
+
+def test_a_diagram_shows_itself_as_a_png_without_pyplot(setup):
+    # the book's cells end with a diagram; IPython shows it through _repr_png_
+    p, ue, d = setup
+    for fig in (D.scenario_figure(p, ue, d.q, d.zeta), D.slot_timeline_figure(p),
+                D.block_loop_figure(p)):
+        png = fig._repr_png_()
+        assert png[:8] == b"\x89PNG\r\n\x1a\n"
+        width = int.from_bytes(png[16:20], "big")           # the IHDR chunk's width, px
+        assert 0.8 * 100 * D.COLUMN_IN <= width <= 100 * D.COLUMN_IN + 5

@@ -24,11 +24,14 @@ plots (``plt.rcParams.update(BOOK_RC)``).
 """
 from __future__ import annotations
 
+import io
+
 import numpy as np
+from matplotlib.figure import Figure
 
 from ..params import Params
 
-__all__ = ["COLUMN_IN", "TEXT_PT", "BOOK_RC", "project", "scenario_figure",
+__all__ = ["COLUMN_IN", "TEXT_PT", "BOOK_RC", "Diagram", "project", "scenario_figure",
            "slot_timeline_figure", "block_loop_figure", "find"]
 
 #: Width of a figure that fills the book's text column, inches (at 100 dpi).
@@ -45,9 +48,22 @@ _BLUE, _RED, _GREEN, _GREY = "tab:blue", "tab:red", "tab:green", "0.45"
 _GATE = "#fde9a9"
 
 
-def _figure(width_in: float, height_in: float):
-    from matplotlib.figure import Figure
-    return Figure(figsize=(width_in, height_in), dpi=100)
+class Diagram(Figure):
+    """A :class:`~matplotlib.figure.Figure` that shows itself as a PNG in Jupyter.
+
+    The drawers build their figures without pyplot, and IPython's inline
+    backend only renders the figures pyplot knows; ``_repr_png_`` lets a
+    notebook cell that ends with a diagram (or ``glue`` of one) show it.
+    """
+
+    def _repr_png_(self) -> bytes:
+        buf = io.BytesIO()
+        self.savefig(buf, format="png", dpi=self.dpi, bbox_inches="tight", pad_inches=0.02)
+        return buf.getvalue()
+
+
+def _figure(width_in: float, height_in: float) -> Diagram:
+    return Diagram(figsize=(width_in, height_in), dpi=100)
 
 
 def find(fig, gid: str):
