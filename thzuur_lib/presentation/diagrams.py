@@ -17,9 +17,10 @@ reader (and a test) looks for carry a ``gid``:
   ``"mi-loop"``.
 
 The figures are sized for the book's text column (:data:`COLUMN_IN` wide at
-matplotlib's 100 dpi, about 680 px) with text of :data:`TEXT_PT` points, so
-that their text is no smaller than the body text (16 px) when the page is
-read at 1280 px.  :data:`BOOK_RC` holds the same sizes for a chapter's own
+matplotlib's 100 dpi: 660 px, 680 px with the inline backend's padding; a
+figure's image is shown at most 672 px wide at a 1280 px page) with text of
+:data:`TEXT_PT` points, so that their text is no smaller than the body text
+(16 px).  :data:`BOOK_RC` holds the same sizes for a chapter's own
 plots (``plt.rcParams.update(BOOK_RC)``).
 """
 from __future__ import annotations
@@ -35,7 +36,7 @@ __all__ = ["COLUMN_IN", "TEXT_PT", "BOOK_RC", "Diagram", "project", "scenario_fi
            "slot_timeline_figure", "block_loop_figure", "find"]
 
 #: Width of a figure that fills the book's text column, inches (at 100 dpi).
-COLUMN_IN = 6.8
+COLUMN_IN = 6.6
 #: Smallest text size in the diagrams, points (16.7 px at 100 dpi: the body text is 16 px).
 TEXT_PT = 12.0
 #: matplotlib settings for a chapter's own plots at the column's width.
