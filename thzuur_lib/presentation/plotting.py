@@ -14,87 +14,11 @@ import numpy as np
 
 from ..constraints import FeasibilityReport
 from ..metrics import Metrics
-from ..params import Params
+# The top view of the scenario is drawn by the figures of Section IV too (Fig. 3), so it
+# lives one layer down, in reproduce/ (presentation may import it; the reverse would not do).
+from ..reproduce.style import plot_geometry
 
 __all__ = ["plot_geometry", "plot_per_user", "constraint_table_html", "metrics_table_html"]
-
-
-def plot_geometry(ax, params: Params, ue: np.ndarray, q: np.ndarray | None = None, *,
-                  q_label: str = "trajectory", show_region: bool = True,
-                  annotate: bool = True, arrow: bool = True):
-    """Draw the top view of the scenario: BS, users, annulus, region and path.
-
-    Parameters
-    ----------
-    ax : matplotlib.axes.Axes
-        Axes to draw on.
-    params : Params
-        Supplies ``q_b``, ``q_I``, ``R1`` and ``R2`` (m).
-    ue : (K, 2) array
-        User positions, m.
-    q : (N, 2) array, optional
-        A UAV trajectory, m; drawn as a line with slot markers.
-    q_label : str
-        Legend entry of the trajectory.
-    show_region : bool
-        Shade the users' annulus ``R1 <= r <= R2`` and draw the permitted
-        flying region ``r <= R2`` (C14).
-    annotate : bool
-        Label the users ``UE1 .. UEK``.
-    arrow : bool
-        Mark the direction of flight with an arrow at the start of ``q``.
-
-    Returns
-    -------
-    matplotlib.axes.Axes
-        The same axes, with equal aspect and a legend.
-
-    Examples
-    --------
-    >>> import matplotlib
-    >>> matplotlib.use("Agg")
-    >>> import matplotlib.pyplot as plt
-    >>> import thzuur_lib as tl
-    >>> p = tl.Params()
-    >>> fig, ax = plt.subplots()
-    >>> _ = plot_geometry(ax, p, tl.paper_drop(p), tl.circle_path(p))
-    """
-    from matplotlib.patches import Circle, Wedge
-
-    qb = np.asarray(params.q_b, dtype=float)
-    qI = np.asarray(params.q_I, dtype=float)
-    ue = np.asarray(ue, dtype=float)
-    if show_region:
-        ax.add_patch(Wedge(qb, params.R2, 0, 360, width=params.R2 - params.R1,
-                           facecolor="tab:green", alpha=0.12, edgecolor="none",
-                           label="users' annulus $R_1 \\leq r \\leq R_2$"))
-        ax.add_patch(Circle(qb, params.R2, fill=False, ls="--", color="tab:gray",
-                            label="permitted region $r \\leq R_2$ (C14)"))
-        ax.add_patch(Circle(qb, params.R1, fill=False, ls=":", color="tab:green", lw=0.8))
-    if q is not None:
-        q = np.asarray(q, dtype=float)
-        ax.plot(q[:, 0], q[:, 1], "-", color="tab:blue", lw=1.5, label=q_label)
-        ax.plot(q[:, 0], q[:, 1], ".", color="tab:blue", ms=2.5)
-        if arrow and len(q) > 3:
-            ax.annotate("", xy=q[max(3, len(q) // 12)], xytext=q[0],
-                        arrowprops=dict(arrowstyle="->", color="tab:blue", lw=1.5))
-    ax.plot(*qb, "ks", ms=8, label="BS $q_b$")
-    ax.plot(ue[:, 0], ue[:, 1], "o", color="tab:red", ms=7, label="users")
-    ax.plot(*qI, "*", color="tab:orange", ms=14, mec="k", label="start/end $q_I$")
-    if annotate:
-        for k, (x, y) in enumerate(ue, start=1):
-            r = np.hypot(x - qb[0], y - qb[1]) or 1.0
-            off = 3.5 * np.array([x - qb[0], y - qb[1]]) / r
-            ax.annotate(f"UE{k}", (x, y), xytext=(x + off[0], y + off[1]),
-                        ha="center", va="center", fontsize=10, color="tab:red")
-    lim = params.R2 + 6.0
-    ax.set_xlim(qb[0] - lim, qb[0] + lim)
-    ax.set_ylim(qb[1] - lim, qb[1] + lim)
-    ax.set_aspect("equal")
-    ax.set_xlabel("x (m)")
-    ax.set_ylabel("y (m)")
-    ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=8, framealpha=0.9)
-    return ax
 
 
 def plot_per_user(ax, t: np.ndarray, values: np.ndarray, *, zeta: np.ndarray | None = None,

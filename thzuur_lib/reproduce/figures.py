@@ -17,7 +17,8 @@ import numpy as np
 
 from ..power import lowest_flight_power
 from . import results as rs
-from .style import LABELS, legend_below, legend_handles, mark_mode, new_figure, scheme_line
+from .style import (LABELS, legend_below, legend_handles, mark_mode, new_figure,
+                    plot_geometry, scheme_line)
 from .tables import (convergence_series, iteration_series, power_series, speed_power_series,
                      sweep_series)
 
@@ -48,7 +49,6 @@ def figure_2(entries, fig=None, mode=None):
 
 def figure_3(entries, fig=None, mode=None):
     """Fig. 3: the trajectories of every scheme, one panel per mission time T."""
-    from ..presentation.plotting import plot_geometry
     Ts = sorted({labels["T"] for labels, _ in entries})
     ncols = 1 if len(Ts) <= 1 else 2  # two panels a row: legible at the book's column width
     nrows = max(1, math.ceil(len(Ts) / ncols))

@@ -2,12 +2,18 @@
 
 Shared by the drawers of :mod:`thzuur_lib.reproduce.figures`; matplotlib is
 only touched through the axes and figures passed in (no pyplot, no global
-state).
+state).  :func:`plot_geometry`, the top view of the scenario, is here because
+Fig. 3 draws it; the book's chapters and widgets reach it through
+:mod:`thzuur_lib.presentation.plotting`.
 """
 from __future__ import annotations
 
+import numpy as np
+
+from ..params import Params
+
 __all__ = ["LABELS", "STYLE", "MARKER", "new_figure", "mark_mode", "scheme_line",
-           "legend_handles", "legend_below"]
+           "legend_handles", "legend_below", "plot_geometry"]
 
 LABELS = {"initial": "Initial", "msee-mi": "MSEE-MI", "msee-seq": "MSEE-Seq",
           "msee-ftrj": "MSEE-FTrj", "msee-fpow": "MSEE-FPow", "masr-seq": "MASR-Seq"}
@@ -69,3 +75,81 @@ def legend_below(fig, axes, ncol=3, **kw):
     seen = legend_handles(axes)
     fig.legend(list(seen.values()), list(seen), loc="upper center", ncol=ncol, fontsize=8,
                bbox_to_anchor=(0.5, 0.0), frameon=False, **kw)
+
+
+def plot_geometry(ax, params: Params, ue: np.ndarray, q: np.ndarray | None = None, *,
+                  q_label: str = "trajectory", show_region: bool = True,
+                  annotate: bool = True, arrow: bool = True):
+    """Draw the top view of the scenario: BS, users, annulus, region and path.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        Axes to draw on.
+    params : Params
+        Supplies ``q_b``, ``q_I``, ``R1`` and ``R2`` (m).
+    ue : (K, 2) array
+        User positions, m.
+    q : (N, 2) array, optional
+        A UAV trajectory, m; drawn as a line with slot markers.
+    q_label : str
+        Legend entry of the trajectory.
+    show_region : bool
+        Shade the users' annulus ``R1 <= r <= R2`` and draw the permitted
+        flying region ``r <= R2`` (C14).
+    annotate : bool
+        Label the users ``UE1 .. UEK``.
+    arrow : bool
+        Mark the direction of flight with an arrow at the start of ``q``.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The same axes, with equal aspect and a legend.
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import matplotlib.pyplot as plt
+    >>> import thzuur_lib as tl
+    >>> p = tl.Params()
+    >>> fig, ax = plt.subplots()
+    >>> _ = plot_geometry(ax, p, tl.paper_drop(p), tl.circle_path(p))
+    """
+    from matplotlib.patches import Circle, Wedge
+
+    qb = np.asarray(params.q_b, dtype=float)
+    qI = np.asarray(params.q_I, dtype=float)
+    ue = np.asarray(ue, dtype=float)
+    if show_region:
+        ax.add_patch(Wedge(qb, params.R2, 0, 360, width=params.R2 - params.R1,
+                           facecolor="tab:green", alpha=0.12, edgecolor="none",
+                           label="users' annulus $R_1 \\leq r \\leq R_2$"))
+        ax.add_patch(Circle(qb, params.R2, fill=False, ls="--", color="tab:gray",
+                            label="permitted region $r \\leq R_2$ (C14)"))
+        ax.add_patch(Circle(qb, params.R1, fill=False, ls=":", color="tab:green", lw=0.8))
+    if q is not None:
+        q = np.asarray(q, dtype=float)
+        ax.plot(q[:, 0], q[:, 1], "-", color="tab:blue", lw=1.5, label=q_label)
+        ax.plot(q[:, 0], q[:, 1], ".", color="tab:blue", ms=2.5)
+        if arrow and len(q) > 3:
+            ax.annotate("", xy=q[max(3, len(q) // 12)], xytext=q[0],
+                        arrowprops=dict(arrowstyle="->", color="tab:blue", lw=1.5))
+    ax.plot(*qb, "ks", ms=8, label="BS $q_b$")
+    ax.plot(ue[:, 0], ue[:, 1], "o", color="tab:red", ms=7, label="users")
+    ax.plot(*qI, "*", color="tab:orange", ms=14, mec="k", label="start/end $q_I$")
+    if annotate:
+        for k, (x, y) in enumerate(ue, start=1):
+            r = np.hypot(x - qb[0], y - qb[1]) or 1.0
+            off = 3.5 * np.array([x - qb[0], y - qb[1]]) / r
+            ax.annotate(f"UE{k}", (x, y), xytext=(x + off[0], y + off[1]),
+                        ha="center", va="center", fontsize=10, color="tab:red")
+    lim = params.R2 + 6.0
+    ax.set_xlim(qb[0] - lim, qb[0] + lim)
+    ax.set_ylim(qb[1] - lim, qb[1] + lim)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=8, framealpha=0.9)
+    return ax
