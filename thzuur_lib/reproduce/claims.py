@@ -7,9 +7,11 @@ Everything here is a pure function of the run dicts that
 :func:`thzuur_lib.reproduce.reproduce` collects (``results``: figure name ->
 list of ``(labels, run)``), so the verdicts change whenever the data do and
 can be tested on hand-made runs.  The tolerances that make the paper's
-words precise (:data:`NOISE`, :data:`ABOUT`, :data:`ABOUT_PARTLY`) are in
+words precise (:data:`NOISE`, :data:`SLIGHT`, :data:`ABOUT`) and the rule
+that a claim about several schemes takes the weakest scheme's verdict are in
 :mod:`~thzuur_lib.reproduce.verdicts`; the checks in
-:mod:`~thzuur_lib.reproduce.checks_setup` (Figs. 2 to 6) and
+:mod:`~thzuur_lib.reproduce.checks_setup` (Figs. 2 and 4),
+:mod:`~thzuur_lib.reproduce.checks_designs` (Figs. 3, 5 and 6) and
 :mod:`~thzuur_lib.reproduce.checks_sweeps` (Figs. 7 to 10), each registered
 with its claim's words (:mod:`~thzuur_lib.reproduce.claim_registry`).
 
@@ -19,11 +21,11 @@ under the second reading of C3, which the build does not run) is left out.
 from __future__ import annotations
 
 # The check modules register their claims on import (``@claim`` above each check).
-from . import checks_setup, checks_sweeps  # noqa: F401
+from . import checks_designs, checks_setup, checks_sweeps  # noqa: F401
 from .claim_registry import Claim, registered
-from .verdicts import ABOUT, ABOUT_PARTLY, NOISE, VERDICTS
+from .verdicts import ABOUT, NOISE, SLIGHT, VERDICTS
 
-__all__ = ["NOISE", "ABOUT", "ABOUT_PARTLY", "VERDICTS", "Claim", "CLAIMS", "evaluate_claims",
+__all__ = ["NOISE", "SLIGHT", "ABOUT", "VERDICTS", "Claim", "CLAIMS", "evaluate_claims",
            "claims_table"]
 
 #: Every claim, by figure: a :class:`Claim` (id, figure, text, rule, check) each.
