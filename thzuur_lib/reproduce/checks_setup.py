@@ -22,7 +22,6 @@ from .verdicts import (BENCH, FAILS, HOLDS, JOINT, MSEE_OPT, NOISE, PARTLY, abov
                        slightly_above, steps_against, weakest)
 
 _ITERS = PAPER_VALUES["iterations"]
-_MASR_SEQ = PAPER_VALUES["masr_seq_msee_mbit_per_joule"]
 
 
 def on_setup(*needs):
@@ -169,42 +168,43 @@ def f4_monotone(res):
                              for s, o in out.items())
 
 
-def _against_masr(value, rule, key, fmt):
-    """A check that judges MASR-Seq's ``value`` against each joint design's with ``rule(rel)``,
-    ``rel = flip(MASR-Seq, joint) - 1``; the weaker joint design decides."""
+def _against_masr(value, rel, rule, key, unit):
+    """A check on ``m = {scheme: value(run)}`` that judges each joint design ``j`` with
+    ``rule(rel(m["masr-seq"], m[j]))``; the weaker joint design decides."""
+    @on_joint_and_masr(value)
     def check(m):
-        out = {s: {"verdict": rule(value(m["masr-seq"], m[s])),
-                   key: rounded(100 * value(m["masr-seq"], m[s]), 2)} for s in JOINT}
-        v = weakest(o["verdict"] for o in out.values())
-        return v, {"values": {s: rounded(x, 4) for s, x in m.items()}, **out}, \
-            fmt(m) + "; " + _listing(out, lambda o: f"{o[key]:+.2f} %")
+        out = {s: {"verdict": rule(rel(m["masr-seq"], m[s])),
+                   key: rounded(100 * rel(m["masr-seq"], m[s]), 2)} for s in JOINT}
+        return weakest(o["verdict"] for o in out.values()), \
+            {"values": {s: rounded(x, 4) for s, x in m.items()}, **out}, \
+            f"{unit.split()[1]} " + ", ".join(f"{s} {x:.4g}" for s, x in m.items()) + \
+            f" {unit.split()[0]}; " + \
+            _listing(out, lambda o: f"{o[key]:+.2f} %")
     return check
 
 
-f4_masr_top = claim(
-    "fig4-masr-top", text="MASR-Seq reaches a slightly higher MASR than MSEE-MI and MSEE-Seq.",
-    rule="each joint design: holds if MASR-Seq's MASR is above it by more than the noise and at "
-         "most 5 %, partly if above by more than 5 %; the weaker comparison decides")(
-    on_joint_and_masr(rs.masr)(_against_masr(
-        lambda masr_seq, j: rel_change(j, masr_seq), slightly_above, "masr_seq_above_pct",
-        lambda m: "MASR " + ", ".join(f"{s} {x:.3f}" for s, x in m.items()) + " bps/Hz")))
+def _masr_seq_above(masr_seq, j):
+    return rel_change(j, masr_seq)
 
-f4_afpc = claim(
-    "fig4-masr-afpc", text="MASR-Seq pays for it with a significantly higher AFPC.",
-    rule="each joint design: holds if MASR-Seq's AFPC is above it by more than 5 %, partly if "
-         "above by more than the noise only; the weaker comparison decides")(
-    on_joint_and_masr(rs.afpc)(_against_masr(
-        lambda masr_seq, j: rel_change(j, masr_seq), significantly_above, "masr_seq_above_pct",
-        lambda m: "AFPC " + ", ".join(f"{s} {x:.1f}" for s, x in m.items()) + " W")))
 
-f4_msee = claim(
-    "fig4-masr-msee", text="MASR-Seq's MSEE (43.13 Mbit/J in the paper) stays below the joint "
-                           "MSEE designs'.",
-    rule="holds if each joint design's MSEE is above MASR-Seq's by more than the noise")(
-    on_joint_and_masr(rs.msee)(_against_masr(
-        lambda masr_seq, j: rel_change(masr_seq, j), above, "joint_above_masr_seq_pct",
-        lambda m: f"MASR-Seq {m['masr-seq']:.2f} Mbit/J (paper {_MASR_SEQ}) against "
-                  + ", ".join(f"{s} {m[s]:.2f}" for s in JOINT))))
+#: The claims that set MASR-Seq against each joint design: (id, text, rule, value of a run,
+#: relative difference, its verdict, the key of that difference in the numbers, "unit name")
+_VS_MASR_SEQ = (
+    ("fig4-masr-top", "MASR-Seq reaches a slightly higher MASR than MSEE-MI and MSEE-Seq.",
+     "each joint design: holds if MASR-Seq's MASR is above it by more than the noise and at most "
+     "5 %, partly if above by more than 5 %; the weaker comparison decides",
+     rs.masr, _masr_seq_above, slightly_above, "masr_seq_above_pct", "bps/Hz MASR"),
+    ("fig4-masr-afpc", "MASR-Seq pays for it with a significantly higher AFPC.",
+     "each joint design: holds if MASR-Seq's AFPC is above it by more than 5 %, partly if above "
+     "by more than the noise only; the weaker comparison decides",
+     rs.afpc, _masr_seq_above, significantly_above, "masr_seq_above_pct", "W AFPC"),
+    ("fig4-masr-msee", "MASR-Seq's MSEE (43.13 Mbit/J in the paper) stays below the joint MSEE "
+                       "designs'.",
+     "holds if each joint design's MSEE is above MASR-Seq's by more than the noise",
+     rs.msee, rel_change, above, "joint_above_masr_seq_pct", "Mbit/J MSEE"),
+)
+for _id, _text, _rule, *_how in _VS_MASR_SEQ:
+    claim(_id, text=_text, rule=_rule)(_against_masr(*_how))
 
 
 def fall_then_rise(a) -> tuple:
