@@ -69,6 +69,15 @@ def test_no_core_module_imports_a_layer_above_or_a_tool():
         assert not bad, f"{path.relative_to(PKG)} imports {bad}"
 
 
+def test_experiments_import_no_layer_above_them():
+    """reproduce/ sits under presentation/ and cli/: none of its imports runs up the layers
+    (Fig. 3's top view lives in reproduce/style, which presentation/plotting re-exports)."""
+    above = ("thzuur_lib.presentation", "thzuur_lib.cli")
+    for path in (PKG / "reproduce").rglob("*.py"):
+        bad = sorted(n for n in _imports(path) if n.startswith(above))
+        assert not bad, f"{path.relative_to(PKG)} imports {bad}"
+
+
 def test_experiments_and_cli_do_not_import_the_tools():
     for path in PKG.rglob("*.py"):
         assert not [n for n in _imports(path) if n.split(".")[0] in ("tools", "playwright")], path

@@ -155,20 +155,25 @@ def f3_smooth(res):
 
 @claim("fig3-near-bs", text="The MSEE paths stay not too far from the BS, rather than flying to "
                             "the users.",
-       rule="for MSEE-MI, MSEE-Seq and MSEE-FPow in every panel: holds if the relay is nearer the "
-            "BS than every user in more than half of the slots; the weakest scheme and panel "
-            "decide")
+       rule="for MSEE-MI and MSEE-Seq (the designs that trade the users' power against the "
+            "path, as the paper's sentence does) in every panel: holds if the relay is nearer "
+            "the BS than every user in more than half of the slots; the weakest scheme and "
+            "panel decide (MSEE-FPow, with fixed powers, is reported, not judged)")
 def f3_near_bs(res):
     panels = _panels(res)
     got = {f"{s} T={T:g}": share_nearer_bs(d[s]) for T, d in sorted(panels.items())
-           for s in TRAJ if s in d}
+           for s in JOINT if s in d}
     if not got:
         return None
     out = {k: {"verdict": HOLDS if x > 0.5 else FAILS, "share_nearer_bs": rounded(x, 3)}
            for k, x in got.items()}
-    return weakest(o["verdict"] for o in out.values()), out, \
+    aside = {f"msee-fpow T={T:g}": rounded(share_nearer_bs(d["msee-fpow"]), 3)
+             for T, d in sorted(panels.items()) if "msee-fpow" in d}
+    return weakest(o["verdict"] for o in out.values()), {**out, "not_judged": aside}, \
         "share of the slots nearer the BS than every user: " + ", ".join(
-            f"{k} {100 * o['share_nearer_bs']:.0f} %" for k, o in out.items())
+            f"{k} {100 * o['share_nearer_bs']:.0f} %" for k, o in out.items()) + (
+            "; not judged: " + ", ".join(f"{k} {100 * x:.0f} %" for k, x in aside.items())
+            if aside else "")
 
 
 # -------------------------------------------------------------------- Fig. 5

@@ -131,7 +131,7 @@ def reproduce(out_dir, mode: str | None = None, n_jobs: int = 1, backend: str = 
             write_csv(out / f"{stem}.csv", *figure_table(n, entries), spec.name)
             fig = FIGURE_FUNCTIONS[n](entries, mode=spec.name)
             if suffix:
-                fig.text(0.005, 0.005, f"C3 read as {c3}", ha="left", va="bottom", fontsize=7,
+                fig.text(0.005, 0.005, f"C3 read as {c3}", ha="left", va="bottom", fontsize=10,
                          color="gray")
             fig.savefig(out / f"{stem}.png", dpi=120, bbox_inches="tight",
                         metadata={"Description": f"{FIGURES[n].title}; mode={spec.name}; "

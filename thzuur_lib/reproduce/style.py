@@ -12,8 +12,8 @@ import numpy as np
 
 from ..params import Params
 
-__all__ = ["LABELS", "STYLE", "MARKER", "new_figure", "mark_mode", "scheme_line",
-           "legend_handles", "legend_below", "plot_geometry"]
+__all__ = ["LABELS", "STYLE", "MARKER", "HOLLOW", "FONT", "new_figure", "mark_mode",
+           "scheme_line", "legend_handles", "legend_below", "legible", "plot_geometry"]
 
 LABELS = {"initial": "Initial", "msee-mi": "MSEE-MI", "msee-seq": "MSEE-Seq",
           "msee-ftrj": "MSEE-FTrj", "msee-fpow": "MSEE-FPow", "masr-seq": "MASR-Seq"}
@@ -24,6 +24,13 @@ STYLE = {"initial": ("0.55", "-"), "msee-mi": ("tab:blue", "-"), "msee-seq": ("t
 #: MSEE-Seq; the initial design and MSEE-FTrj, which flies the initial path).
 MARKER = {"initial": None, "msee-mi": "o", "msee-seq": "s", "msee-ftrj": "^",
           "msee-fpow": "v", "masr-seq": "D"}
+#: Schemes drawn with larger hollow markers (``{scheme: (marker size, zorder)}``): a filled
+#: marker of a curve underneath shows inside them.  MSEE-FTrj shares its first steps with
+#: MSEE-Seq and MASR-Seq (the same blocks on the same initial path) and is drawn on top.
+HOLLOW = {"msee-seq": (7.0, 2.5), "msee-ftrj": (8.5, 3.0)}
+#: The smallest font size (pt) of any text in a figure: at the book's column width a figure
+#: 6.4 in wide is shown at about its natural size, so 10 pt reads like the body text.
+FONT = 10
 
 
 def new_figure(fig=None, nrows=1, ncols=1, figsize=(6.4, 4.2), **kw):
@@ -37,16 +44,19 @@ def new_figure(fig=None, nrows=1, ncols=1, figsize=(6.4, 4.2), **kw):
 
 
 def mark_mode(fig, mode: str | None) -> None:
-    """Write the mode (full, reduced, tiny) small in the bottom right corner."""
-    if mode:
-        fig.text(0.995, 0.005, f"mode: {mode}", ha="right", va="bottom", fontsize=7,
-                 color="gray")
+    """Mark a figure of a smaller build (reduced, tiny) in its bottom right corner; the full
+    build's figures carry no mark."""
+    if mode and mode != "full":
+        fig.text(0.995, 0.005, f"{mode} build: fewer points than the paper's", ha="right",
+                 va="bottom", fontsize=FONT, color="gray")
 
 
 def scheme_line(ax, scheme, x, y, markers: bool = True, **kw):
     """One scheme's curve.  The initial design is a wide grey band under the
     others (MSEE-FTrj keeps its trajectory, so their curves coincide in
-    Figs. 3, 5 and 10); the other schemes get a marker every few points."""
+    Figs. 3, 5 and 10); the other schemes get a marker at every point of a
+    short curve (at most 30 points) or at about 8 points of a long one, hollow
+    and larger for the schemes of :data:`HOLLOW`."""
     color, ls = STYLE.get(scheme, (None, "-"))
     kw.pop("marker", None)
     if scheme == "initial":
@@ -56,8 +66,11 @@ def scheme_line(ax, scheme, x, y, markers: bool = True, **kw):
         label = LABELS.get(scheme, scheme)
         if markers and MARKER.get(scheme):
             n = len(x)
-            kw = {"marker": MARKER[scheme], "ms": 4, "markevery": max(1, n // 8),
-                  "zorder": 2, **kw}
+            ms, z = HOLLOW.get(scheme, (5.0, 2.0))
+            kw = {"marker": MARKER[scheme], "ms": ms, "zorder": z,
+                  "markevery": 1 if n <= 30 else max(1, n // 8), **kw}
+            if scheme in HOLLOW:
+                kw = {"mfc": "none", "mew": 1.4, **kw}
     return ax.plot(x, y, color=color, ls=ls, label=label, **kw)
 
 
@@ -73,8 +86,30 @@ def legend_handles(axes) -> dict:
 def legend_below(fig, axes, ncol=3, **kw):
     """One legend for the whole figure, under the panels (never over a curve)."""
     seen = legend_handles(axes)
-    fig.legend(list(seen.values()), list(seen), loc="upper center", ncol=ncol, fontsize=8,
+    fig.legend(list(seen.values()), list(seen), loc="upper center", ncol=ncol, fontsize=FONT,
                bbox_to_anchor=(0.5, 0.0), frameon=False, **kw)
+
+
+def legible(fig, size: float = FONT):
+    """Raise every text of ``fig`` (labels, ticks, titles, legends, notes) to ``size`` pt or
+    more; axis labels and titles one point larger.  Returns ``fig``."""
+    def up(t, at_least):
+        t.set_fontsize(max(float(t.get_fontsize()), at_least))
+    for ax in fig.axes:
+        ax.tick_params(which="both", labelsize=size)
+        for t in (ax.xaxis.label, ax.yaxis.label, ax.title):
+            up(t, size + 1)
+        for t in ax.texts:
+            up(t, size)
+        if ax.get_legend() is not None:
+            for t in ax.get_legend().get_texts():
+                up(t, size)
+    for leg in fig.legends:
+        for t in leg.get_texts():
+            up(t, size)
+    for t in fig.texts:
+        up(t, size)
+    return fig
 
 
 def plot_geometry(ax, params: Params, ue: np.ndarray, q: np.ndarray | None = None, *,
