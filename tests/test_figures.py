@@ -107,7 +107,7 @@ def test_no_text_is_smaller_than_the_body_text(name, p, setup):
     fig = F.FIGURE_FUNCTIONS[name](entries, mode="reduced")
     small = [(t.get_text(), t.get_fontsize()) for t in texts(fig) if t.get_fontsize() < FONT]
     assert not small
-    assert fig.get_figwidth() <= 6.5  # shown at about its natural size in the book's column
+    assert fig.get_figwidth() <= 6.5  # shown at 672 px or more of its 768 in the book's column
 
 
 def test_drop_figure_names_the_worst_served_user(p):

@@ -28,16 +28,16 @@ MARKER = {"initial": None, "msee-mi": "o", "msee-seq": "s", "msee-ftrj": "^",
 #: marker of a curve underneath shows inside them.  MSEE-FTrj shares its first steps with
 #: MSEE-Seq and MASR-Seq (the same blocks on the same initial path) and is drawn on top.
 HOLLOW = {"msee-seq": (7.0, 2.5), "msee-ftrj": (8.5, 3.0)}
-#: The smallest font size (pt) of any text in a figure: at the book's column width a figure
-#: 6.4 in wide is shown at about its natural size, so 10 pt reads like the body text.
-FONT = 10
+#: The smallest font size (pt) of any text in a figure: the book's column shows a figure
+#: 6.4 in wide (768 px at the pipeline's 120 dpi) 672 px wide, so 11 pt is 16 px, the body text.
+FONT = 11
 
 
 def new_figure(fig=None, nrows=1, ncols=1, figsize=(6.4, 4.2), **kw):
     """``(fig, axes)``: ``fig`` or a new pyplot-free Figure (Agg canvas), with its panels."""
     if fig is None:
         from matplotlib.figure import Figure
-        fig = Figure(figsize=figsize)
+        fig = Figure(figsize=figsize, dpi=120)  # the pipeline saves at 120 dpi too
     if not fig.axes:
         fig.subplots(nrows, ncols, **kw)
     return fig, fig.axes
