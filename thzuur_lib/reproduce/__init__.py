@@ -14,9 +14,12 @@ one job each:
 ``results``        accessors that read a run dict (``msee(r)``, ``design(r)``, ...)
 ``tables``         the numbers each figure plots, and its CSV (:func:`figure_table`)
 ``figures``        ``figure_2`` .. ``figure_10``: runs -> matplotlib Figure, nothing written
+                   (their look, and the scenario's top view, in ``style``)
 ``summary``        :func:`montecarlo_table`, :func:`summary_numbers`
 ``claims``         the claims of Section IV and their verdicts (checks in
-                   ``checks_setup``, ``checks_sweeps``; rules in ``verdicts``)
+                   ``checks_setup``, ``checks_designs``, ``checks_sweeps``; the
+                   tolerances and the weakest-scheme rule in ``verdicts``)
+``explain``        the numbers behind the results chapter's explanations
 ``stress``         every scheme on many random settings (``python -m thzuur_lib stress``)
 ``pipeline``       :func:`reproduce`, which ties them together (:func:`reproduce_jobs`:
                    the jobs it runs)

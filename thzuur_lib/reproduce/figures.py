@@ -144,7 +144,7 @@ def figure_4(entries, fig=None, mode=None):
     mark_mode(fig, mode)
     legible(fig)
     fig.tight_layout()
-    legend_below(fig, (ax1, ax2), ncol=3)
+    legend_below(fig, (ax1, ax2), ncol=2)
     return fig
 
 
