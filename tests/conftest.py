@@ -49,6 +49,8 @@ def pytest_configure(config):
     config.addinivalue_line("markers", "browser: needs Debian's Chromium and Playwright "
                                        f"(`{INSTALL_HINT}`); skipped without them unless "
                                        "THZUUR_REQUIRE_BROWSER=1")
+    config.addinivalue_line("markers", "integration: a slow test that runs the real solvers "
+                                       "on full-size setups")
 
 
 def pytest_collection_modifyitems(config, items):
