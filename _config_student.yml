@@ -72,6 +72,9 @@ sphinx:
     suppress_warnings: ["mystnb.unknown_mime_type"]
     # offline MathJax 3 (npm mathjax@3.2.2, see book/_static/mathjax/README.md)
     html_static_path: [book/_static]
+    # the layout rules CSS can keep: display math and wide output tables scroll
+    # inside the column, the explore chapter shows each figure once
+    html_css_files: [layout.css]
     mathjax_path: mathjax/tex-chtml.js
     # offline widgets: RequireJS + @jupyter-widgets/html-manager from _static
     # (see book/_static/widgets/README.md) instead of myst-nb's CDN defaults

@@ -36,7 +36,8 @@ PAGE = """<!DOCTYPE html>
 <h1 id="top">{title}</h1>
 <p>Inline math <span class="math notranslate nohighlight">\\(x^2 + \\frac{{a}}{{b}}\\)</span>.</p>
 <div class="math notranslate nohighlight">\\[\\sum_{{n=1}}^N \\ln(1 + x_n)\\]</div>
-<img src="{img}" alt="a picture">
+<figure id="fig-1"><img src="{img}" alt="a picture">
+<figcaption><p><span class="caption-number">Fig. 1 </span>A picture.</p></figcaption></figure>
 <p id="section-2"><a href="{link}">other page</a> <a href="#top">top</a>
 <a href="https://example.org/">external (not checked)</a></p>
 </body></html>

@@ -20,6 +20,12 @@ Playwright, and reports for each page:
   reader must never meet them (``outputs``); so is a Python object's repr
   anywhere on the page (``<IPython.core.display.Markdown object>``: a glued
   object shown through the wrong role, ``{glue:text}`` for a ``Markdown``);
+* the book's layout rules (``tools/pagelayout.py``, ``layout``): no visible
+  code cell over 25 lines, no visible ``glue(`` line, no display equation or
+  table wider than its column outside a scroll container, no collapsed list,
+  no image without a numbered caption, no unresolved reference; with per-page
+  counts (visible code and glue lines, figures, captions, pseudocode blocks,
+  images), printed as a table (``SiteReport.counts_table``);
 * requests to any host other than the local server, on every page: they are
   blocked (the site must work offline: the book ships its own MathJax and its
   own widget manager) and each is a failure (``external``).
@@ -27,9 +33,10 @@ Playwright, and reports for each page:
 
 Command line::
 
-    python tools/browsercheck.py _build/html [--chromium /usr/bin/chromium]
+    python tools/browsercheck.py _build/html [--chromium /usr/bin/chromium] [--no-layout]
 
-exits 1 and lists the failures if any page fails.
+exits 1 and lists the failures if any page fails; it prints the per-page
+counts after the failures.  Pages are opened at 1280x900 (``VIEWPORT``).
 
 Needs ``playwright`` (pip) and a Chromium binary (Debian: ``apt-get install
 chromium``); Playwright's own browser download (``playwright install``) is
@@ -52,7 +59,26 @@ from html.parser import HTMLParser
 from pathlib import Path
 from urllib.parse import unquote, urljoin, urlsplit
 
-__all__ = ["PageReport", "SiteReport", "check_site", "main", "CHROMIUM_ARGS"]
+
+def _load_sibling(name: str):
+    """``tools/<name>.py`` as a module (the tools are files, not a package)."""
+    import importlib.util
+
+    key = f"thzuur_tools_{name}"
+    if key not in sys.modules:
+        spec = importlib.util.spec_from_file_location(key, Path(__file__).with_name(f"{name}.py"))
+        mod = importlib.util.module_from_spec(spec)
+        sys.modules[key] = mod
+        spec.loader.exec_module(mod)
+    return sys.modules[key]
+
+
+pagelayout = _load_sibling("pagelayout")
+
+__all__ = ["PageReport", "SiteReport", "check_site", "main", "CHROMIUM_ARGS", "VIEWPORT"]
+
+#: the reader's window: the layout rules are measured at this size
+VIEWPORT = {"width": 1280, "height": 900}
 
 CHROMIUM_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic",
                  "--no-first-run", "--disable-background-networking",
@@ -218,6 +244,7 @@ class PageReport:
     outputs: list = field(default_factory=list)
     external: list = field(default_factory=list)
     notes: list = field(default_factory=list)
+    layout: object = None  # pagelayout.Layout, or None when the layout rules did not run
     n_math: int = 0
     n_typeset: int = 0
     n_images: int = 0
@@ -230,7 +257,8 @@ class PageReport:
         return ([f"JS error: {e}" for e in self.js_errors] + [f"math: {e}" for e in self.math]
                 + [f"image: {e}" for e in self.images] + [f"link: {e}" for e in self.links]
                 + [f"widgets: {e}" for e in self.widgets]
-                + [f"output: {e}" for e in self.outputs])
+                + [f"output: {e}" for e in self.outputs]
+                + (self.layout.failures() if self.layout is not None else []))
 
     @property
     def ok(self) -> bool:
@@ -288,6 +316,32 @@ class SiteReport:
         return "\n".join(lines)
 
     __str__ = summary
+
+    def counts_table(self) -> str:
+        """Per-page counts of the layout rules, one row per page and a total row, and
+        the number of pages failing each rule."""
+        pages = [p for p in self.pages if p.layout is not None]
+        if not pages:
+            return ""
+        keys = list(pages[0].layout.counts())
+        w = max(len(p.page) for p in pages + [PageReport(page="total")])
+        head = f"{'page':<{w}}" + "".join(f"{k:>{max(len(k), 4) + 2}}" for k in keys) + "  failing rules"
+        rows = [head]
+        for p in pages:
+            c = p.layout.counts()
+            bad = ", ".join(f"{r} {len(getattr(p.layout, r))}" for r in pagelayout.RULES
+                            if getattr(p.layout, r))
+            rows.append(f"{p.page:<{w}}" + "".join(f"{c[k]:>{max(len(k), 4) + 2}}" for k in keys)
+                        + f"  {bad or '-'}")
+        tot = {k: (max if k == "longest cell" else sum)(p.layout.counts()[k] for p in pages)
+               for k in keys}
+        rows.append(f"{'total':<{w}}" + "".join(f"{tot[k]:>{max(len(k), 4) + 2}}" for k in keys))
+        for rule, what in pagelayout.RULES.items():
+            failing = [p.page for p in pages if getattr(p.layout, rule)]
+            n = sum(len(getattr(p.layout, rule)) for p in pages)
+            rows.append(f"rule {rule} ({what}): {n} failure(s) on {len(failing)} page(s)"
+                        + (f": {', '.join(failing)}" if failing else ""))
+        return "\n".join(rows)
 
 
 # ------------------------------------------------------------------ server
@@ -394,7 +448,8 @@ def _launch(chromium: str):
 
 
 def _check_page(context, base_url: str, root: Path, page_path: Path, timeout_s: float,
-                rep: PageReport | None = None) -> PageReport:
+                rep: PageReport | None = None, layout: bool = True,
+                strict_math: bool = False) -> PageReport:
     rel = page_path.relative_to(root).as_posix()
     rep = PageReport(page=rel) if rep is None else rep
     t0 = time.perf_counter()
@@ -450,6 +505,9 @@ def _check_page(context, base_url: str, root: Path, page_path: Path, timeout_s: 
                 rep.widgets.append(f"{res['views'] - res['rendered']} of {res['views']} stored "
                                    "widget view(s) not rendered (is the widget manager loaded?)")
         page.wait_for_timeout(50)
+        if layout:  # after MathJax and the widgets: the page as the reader sees it
+            rep.layout = pagelayout.layout_from(page.evaluate(pagelayout.LAYOUT_JS),
+                                                strict_math=strict_math)
     except Exception as exc:
         rep.js_errors.append(f"could not check the page: {type(exc).__name__}: {exc}")
     finally:
@@ -462,7 +520,8 @@ def _check_page(context, base_url: str, root: Path, page_path: Path, timeout_s: 
 
 def check_site(html_dir, chromium: str = "/usr/bin/chromium", timeout_s: float = 30.0,
                strict_external: bool = True, pages: list | None = None,
-               progress: bool = False) -> SiteReport:
+               progress: bool = False, layout: bool = True,
+               strict_math: bool = False) -> SiteReport:
     """Open every ``.html`` page of ``html_dir`` in headless Chromium and check it.
 
     Parameters
@@ -480,6 +539,12 @@ def check_site(html_dir, chromium: str = "/usr/bin/chromium", timeout_s: float =
         Only these pages (relative paths); default: every ``.html`` file.
     progress : bool
         Print one line per page.
+    layout : bool
+        Apply the layout rules of ``tools/pagelayout.py`` (the default) and
+        count what they measure.
+    strict_math : bool
+        A display equation wider than its column fails even when it scrolls
+        inside a scroll container (by default it is only counted).
 
     Returns
     -------
@@ -497,7 +562,7 @@ def check_site(html_dir, chromium: str = "/usr/bin/chromium", timeout_s: float =
     pw, browser = _launch(chromium)
     try:
         with _serve(root) as base_url:
-            context = browser.new_context(service_workers="block")
+            context = browser.new_context(service_workers="block", viewport=VIEWPORT)
             local = base_url.rstrip("/")
             current: dict = {"rep": None}
 
@@ -514,7 +579,8 @@ def check_site(html_dir, chromium: str = "/usr/bin/chromium", timeout_s: float =
             for f in files:
                 rep = PageReport(page=f.relative_to(root).as_posix())
                 current["rep"] = rep  # the router fills rep.external
-                _check_page(context, base_url, root, f, timeout_s, rep)
+                _check_page(context, base_url, root, f, timeout_s, rep, layout=layout,
+                            strict_math=strict_math)
                 rep.external = sorted(set(rep.external))
                 report.pages.append(rep)
                 if progress:
@@ -532,7 +598,8 @@ def main(argv: list | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python tools/browsercheck.py",
                                  description="Open every page of a built site in headless "
                                              "Chromium: JS errors, math, images, internal links, "
-                                             "widgets, requests outside the site.")
+                                             "widgets, requests outside the site, and the book's "
+                                             "layout rules.")
     ap.add_argument("html_dir", help="built site, e.g. _build/html")
     ap.add_argument("--chromium", default=os.environ.get("CHROMIUM", "/usr/bin/chromium"))
     ap.add_argument("--timeout", type=float, default=30.0, help="per page, s")
@@ -541,15 +608,25 @@ def main(argv: list | None = None) -> int:
                          "(default: each one is a failure)")
     ap.add_argument("--strict-external", action="store_true",
                     help=argparse.SUPPRESS)  # the default now; kept for old command lines
+    ap.add_argument("--no-layout", action="store_true",
+                    help="skip the layout rules (long or glue code cells, wide equations and "
+                         "tables, collapsed lists, uncaptioned images, unresolved references)")
+    ap.add_argument("--strict-math", action="store_true",
+                    help="fail a display equation wider than its column even when it scrolls "
+                         "(by default such equations are only counted, as 'wide math')")
     ap.add_argument("-v", "--verbose", action="store_true", help="one line per page")
     args = ap.parse_args(argv)
     try:
         rep = check_site(args.html_dir, chromium=args.chromium, timeout_s=args.timeout,
-                         strict_external=not args.allow_external, progress=args.verbose)
+                         strict_external=not args.allow_external, progress=args.verbose,
+                         layout=not args.no_layout, strict_math=args.strict_math)
     except (FileNotFoundError, ImportError) as exc:
         print(f"browser check: {exc}", file=sys.stderr)
         return 2
     print(rep.summary())
+    table = rep.counts_table()
+    if table:
+        print("\nper-page counts (layout rules, at 1280x900):\n" + table)
     return 0 if rep.ok else 1
 
 
