@@ -11,6 +11,7 @@ import numpy as np
 
 from ..geometry import user_positions
 from ..params import Params
+from .plotting import BOOK_RC, COLUMN_WIDTH_IN
 
 __all__ = ["CONTROLS", "StaticFigure", "users_for"]
 
@@ -50,12 +51,31 @@ def _png(fig, dpi: int = 100) -> bytes:
     return buf.getvalue()
 
 
-def _new_figure(width: float, height: float, ncols: int):
+#: height of the widgets' figures, in: a top row of two panels over one panel
+#: across the whole width, for the book's text column (:data:`COLUMN_WIDTH_IN`)
+FIGURE_HEIGHT_IN = 7.4
+
+
+def _new_figure(width: float = COLUMN_WIDTH_IN, height: float = FIGURE_HEIGHT_IN):
+    """A figure for the book's text column and its three axes, in this order: the
+    top left panel (a map), the panel across the bottom (curves along the slots)
+    and the top right panel.  Drawn with :data:`~thzuur_lib.presentation.plotting.BOOK_RC`
+    (12 pt text) inside the ``rc_context`` the caller opens."""
     from matplotlib.figure import Figure
 
     fig = Figure(figsize=(width, height), layout="constrained")
-    axes = fig.subplots(1, ncols)
-    return fig, axes
+    grid = fig.add_gridspec(2, 2, height_ratios=[1.15, 1.0], width_ratios=[1.25, 1.0])
+    top_left = fig.add_subplot(grid[0, 0])
+    bottom = fig.add_subplot(grid[1, :])
+    top_right = fig.add_subplot(grid[0, 1])
+    return fig, (top_left, bottom, top_right)
+
+
+def _book_style():
+    """The rc settings every widget figure is drawn with (12 pt text, 100 dpi)."""
+    import matplotlib
+
+    return matplotlib.rc_context(BOOK_RC)
 
 
 class StaticFigure:
@@ -166,6 +186,10 @@ class _ControlsMixin:
         self.last_figure = fig
         if getattr(self, "_image", None) is not None:
             self._image.value = _png(fig)
+        if hasattr(self._image, "add_class"):
+            # the book's CSS hides this copy on the static page, where the numbered
+            # figure below the widget shows the same picture (book/_static/layout.css)
+            self._image.add_class("thzuur-live-figure")
 
     def _ipython_display_(self):
         from IPython.display import display

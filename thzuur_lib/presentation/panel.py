@@ -16,7 +16,7 @@ from ..params import Params
 from ..reproduce.cache import default_cache_dir, lookup, run_cached
 from ..reproduce.experiments import Job, check_job
 from ..reproduce.results import RunView
-from .controls import _ControlsMixin, _new_figure
+from .controls import _book_style, _ControlsMixin, _new_figure
 from .plotting import plot_geometry, plot_per_user
 
 __all__ = ["OptimisationPanel"]
@@ -224,29 +224,35 @@ class OptimisationPanel(_ControlsMixin):
 
     @staticmethod
     def draw(res: RunView):
-        """Trajectory, power profiles and MSEE history of a run."""
+        """Trajectory (top left), MSEE history (top right) and power profiles (across
+        the bottom) of a run; ``fig.axes`` is trajectory, powers, history."""
         p, d = res.params, res.design
-        fig, (a0, a1, a2) = _new_figure(13.0, 4.0, 3)
-        plot_geometry(a0, p, res.ue, d.q, q_label=res.scheme)
-        try:
-            q0 = initial_design(p).q
-            a0.plot(q0[:, 0], q0[:, 1], ":", color="tab:gray", lw=1.0)
-        except ValueError:
-            pass
-        a0.set_title(f"trajectory ({res.scheme})", fontsize=10)
-        t = p.slot_times()
-        plot_per_user(a1, t, d.pk, zeta=d.zeta, ylabel="power (W)", label_fmt="$p_{{{k}}}$",
-                      legend=False)
-        a1.plot(t, d.pu, "k-", lw=1.2, label="$p_u$ (relay)")
-        a1.plot(t, d.pb, "k--", lw=1.2, label="$p_b$ (jamming)")
-        a1.legend(fontsize=8, ncol=2, loc="best")
-        a1.set_title("power profiles", fontsize=10)
-        h = np.asarray(res.msee_history, dtype=float)
-        a2.plot(np.arange(len(h)), h, "o-", ms=4)
-        a2.set_xlabel("iteration")
-        a2.set_ylabel("MSEE (Mbit/J)")
-        a2.grid(alpha=0.3)
-        a2.set_title(f"MSEE = {res.msee:.3f} Mbit/J in {res.wall_s:.1f} s", fontsize=10)
+        with _book_style():
+            fig, (a0, a1, a2) = _new_figure()
+            plot_geometry(a0, p, res.ue, d.q, q_label=res.scheme, annotate=p.K <= 8)
+            try:
+                q0 = initial_design(p).q
+                a0.plot(q0[:, 0], q0[:, 1], ":", color="tab:gray", lw=1.0)
+            except ValueError:
+                pass
+            leg = a0.get_legend()
+            if leg is not None:
+                leg.remove()
+            a0.set_title(f"trajectory ({res.scheme})")
+            t = p.slot_times()
+            plot_per_user(a1, t, d.pk, zeta=d.zeta, ylabel="power (W)", label_fmt="$p_{{{k}}}$",
+                          legend=False)
+            a1.plot(t, d.pu, "k-", lw=1.2, label="$p_u$ (relay)")
+            a1.plot(t, d.pb, "k--", lw=1.2, label="$p_b$ (jamming)")
+            a1.set_xlabel("time (s)")
+            a1.legend(loc="upper left", bbox_to_anchor=(1.0, 1.0), frameon=False)
+            a1.set_title("power profiles")
+            h = np.asarray(res.msee_history, dtype=float)
+            a2.plot(np.arange(len(h)), h, "o-", ms=4)
+            a2.set_xlabel("iteration")
+            a2.set_ylabel("MSEE (Mbit/J)")
+            a2.grid(alpha=0.3)
+            a2.set_title(f"MSEE = {res.msee:.3f} Mbit/J in {res.wall_s:.1f} s")
         return fig
 
 

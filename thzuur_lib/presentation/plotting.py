@@ -16,7 +16,23 @@ from ..constraints import FeasibilityReport
 from ..metrics import Metrics
 from ..params import Params
 
-__all__ = ["plot_geometry", "plot_per_user", "constraint_table_html", "metrics_table_html"]
+__all__ = ["plot_geometry", "plot_per_user", "constraint_table_html", "metrics_table_html",
+           "COLUMN_WIDTH_IN", "BOOK_RC"]
+
+#: Width of a figure that fills the book's text column (about 680 px in a
+#: 1280 px window) at its natural size when drawn at 100 dpi, in inches.
+COLUMN_WIDTH_IN = 6.8
+
+#: matplotlib settings for the book's figures: 100 dpi, so that a figure
+#: :data:`COLUMN_WIDTH_IN` wide is shown unscaled, and 12 pt text, which is
+#: 16.7 px on the page, no smaller than the body text (16 px).  Use
+#: ``plt.rcParams.update(BOOK_RC)`` or ``matplotlib.rc_context(BOOK_RC)``.
+BOOK_RC = {
+    "figure.dpi": 100, "savefig.dpi": 100,
+    "font.size": 12, "axes.titlesize": 12, "axes.labelsize": 12,
+    "xtick.labelsize": 12, "ytick.labelsize": 12, "legend.fontsize": 12,
+    "figure.titlesize": 12,
+}
 
 
 def plot_geometry(ax, params: Params, ue: np.ndarray, q: np.ndarray | None = None, *,
@@ -86,7 +102,7 @@ def plot_geometry(ax, params: Params, ue: np.ndarray, q: np.ndarray | None = Non
             r = np.hypot(x - qb[0], y - qb[1]) or 1.0
             off = 3.5 * np.array([x - qb[0], y - qb[1]]) / r
             ax.annotate(f"UE{k}", (x, y), xytext=(x + off[0], y + off[1]),
-                        ha="center", va="center", fontsize=10, color="tab:red")
+                        ha="center", va="center", color="tab:red")
     lim = params.R2 + 6.0
     ax.set_xlim(qb[0] - lim, qb[0] + lim)
     ax.set_ylim(qb[1] - lim, qb[1] + lim)

@@ -35,7 +35,7 @@ from ..channel import normalised_gain_bs, normalised_gain_users
 from ..initial import initial_design
 from ..metrics import evaluate
 from ..params import Params
-from .controls import CONTROLS, StaticFigure, _ControlsMixin, _new_figure, users_for
+from .controls import CONTROLS, StaticFigure, _book_style, _ControlsMixin, _new_figure, users_for
 from .panel import OptimisationPanel
 from .plotting import plot_geometry, plot_per_user
 
@@ -173,23 +173,32 @@ class ModelExplorer(_ControlsMixin):
 
     @staticmethod
     def draw(data: dict):
-        """The explorer's figure from :meth:`compute`'s output."""
+        """The explorer's figure from :meth:`compute`'s output: the map with the initial
+        loop (top left), the per-user ASR (top right) and the gains along the loop
+        (across the bottom); ``fig.axes`` is map, gains, ASR."""
         p, ue, d, m = data["params"], data["ue"], data["design"], data["metrics"]
-        fig, (a0, a1, a2) = _new_figure(13.0, 4.0, 3)
-        plot_geometry(a0, p, ue, d.q, q_label=f"initial ({d.meta.get('path', '')})")
-        a0.set_title(f"T = {p.T:g} s, H = {p.H:g} m", fontsize=10)
-        t = p.slot_times()
-        plot_per_user(a1, t, 10 * np.log10(data["g_ku"]), zeta=d.zeta,
-                      ylabel="normalised gain (dB, 1/W)", legend=False)
-        a1.plot(t, 10 * np.log10(data["g_bu"]), "k--", lw=1.2, label="BS link $g_{bu}$")
-        a1.legend(fontsize=8, loc="best")
-        a1.set_title(f"gains along the path, a_f = {p.a_f:g} 1/m", fontsize=10)
-        k = np.arange(1, p.K + 1)
-        worst = int(np.argmin(m.see))
-        colors = ["tab:red" if i == worst else "tab:blue" for i in range(p.K)]
-        a2.bar(k, m.asr, color=colors)
-        a2.set_xticks(k, [f"UE{i}" for i in k])
-        a2.set_ylabel("ASR (bps/Hz)")
-        a2.grid(alpha=0.3, axis="y")
-        a2.set_title(f"MSEE = {m.msee:.3f} Mbit/J (AFPC {m.afpc:.1f} W)", fontsize=10)
+        with _book_style():
+            fig, (a0, a1, a2) = _new_figure()
+            plot_geometry(a0, p, ue, d.q, q_label=f"initial ({d.meta.get('path', '')})",
+                          annotate=p.K <= 8)
+            a0.set_title(f"T = {p.T:g} s, H = {p.H:g} m")
+            leg = a0.get_legend()
+            if leg is not None:
+                leg.remove()
+            t = p.slot_times()
+            plot_per_user(a1, t, 10 * np.log10(data["g_ku"]), zeta=d.zeta,
+                          ylabel="gain (dB, 1/W)", legend=False)
+            a1.plot(t, 10 * np.log10(data["g_bu"]), "k--", lw=1.2, label="BS link $g_{bu}$")
+            a1.set_xlabel("time (s)")
+            a1.legend(loc="upper left", bbox_to_anchor=(1.0, 1.0), frameon=False)
+            a1.set_title(f"normalised gains along the loop, $a_f$ = {p.a_f:g} 1/m")
+            k = np.arange(1, p.K + 1)
+            worst = int(np.argmin(m.see))
+            colors = ["tab:red" if i == worst else "tab:blue" for i in range(p.K)]
+            a2.bar(k, m.asr, color=colors)
+            a2.set_xticks(k, [str(i) for i in k])
+            a2.set_xlabel("user (UE)")
+            a2.set_ylabel("ASR (bps/Hz)")
+            a2.grid(alpha=0.3, axis="y")
+            a2.set_title(f"MSEE = {m.msee:.3f} Mbit/J")
         return fig
