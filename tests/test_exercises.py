@@ -172,8 +172,8 @@ def test_course_solutions_show_the_executed_code():
     from pathlib import Path
 
     text = (Path(__file__).resolve().parents[1] / "book" / "exercises.md").read_text()
-    cells = re.findall(r"# solution of (ex-course-\d+): executed here.*?\n(.*?)```\n", text, re.S)
-    assert len(cells) >= 8
+    cells = re.findall(r"# solution of (ex-course-[\w-]+): executed here.*?\n(.*?)```\n", text, re.S)
+    assert len(cells) >= 9
     for label, code in cells:
         sol = text[text.index("````{solution} " + label):]
         sol = sol[:sol.index("\n````\n") + 1]

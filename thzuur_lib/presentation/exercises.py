@@ -17,6 +17,9 @@ check_secrecy_rate       ``fn(zeta, pk, pu, pb, g_ku, g_bu)``        :func:`rate
 check_sca_step           ``fn(x, x0, H, I)``: the tangent f3 of      :func:`bounds.f3`
                          (P3.1), affine in ``x``
 check_see                ``fn(design, params, ue) -> (K,)`` Mbit/J   :func:`metrics.see`
+check_best_user_power    ``fn(pu, pb, g_ku, g_bu, pk_max) -> (N,)``  the maximiser of
+                         W: the user power that maximises a slot's   :func:`rates.secrecy_rate`
+                         secrecy rate                                over ``[0, pk_max]``
 =======================  ==========================================  ===========================
 
 Examples
@@ -44,7 +47,7 @@ from ..power import blade_profile_power, flight_power, induced_power, parasite_p
 from ..rates import rate_bs, rate_relay, secrecy_rate
 
 __all__ = ["CheckResult", "check_flight_power", "check_secrecy_rate", "check_sca_step",
-           "check_see", "diagnose"]
+           "check_see", "check_best_user_power", "best_user_power_reference", "diagnose"]
 
 _RTOL = 1e-6
 
@@ -493,3 +496,81 @@ def check_see(student_fn: Callable, n_cases: int = 4, seed: int = 3,
             return _fail(f"SEE is wrong: {why}", case, verbose)
     return _pass(f"SEE matches Eq. (20) (B ASR_k / mean P_f / 1e6, Mbit/J) on {n_cases} random "
                  "designs", verbose)
+
+
+# ------------------------------------------------------- best user power
+def best_user_power_reference(pu, pb, g_ku, g_bu, pk_max: float, iters: int = 200) -> np.ndarray:
+    """The user power in ``[0, pk_max]`` that maximises each slot's secrecy rate, W.
+
+    A golden-section search on ``R_b - R_u`` of :func:`thzuur_lib.rate_bs`
+    and :func:`thzuur_lib.rate_relay` for a scheduled user (``zeta = 1``),
+    one slot per entry of the ``(N,)`` arrays; the difference is unimodal in
+    ``p_k``, and where it is never positive the answer is 0.  It uses no
+    closed form, so it checks one.
+    """
+    pu, pb, g_ku, g_bu = (np.asarray(a, dtype=float) for a in (pu, pb, g_ku, g_bu))
+
+    def gap(p):
+        one = np.ones((p.size, 1))
+        return (rate_bs(one, p[:, None], pu, pb, g_ku[:, None], g_bu)
+                - rate_relay(one, p[:, None], pb, g_ku[:, None], g_bu))[:, 0]
+
+    lo, hi = np.zeros_like(pu), np.full_like(pu, float(pk_max))
+    r = (math.sqrt(5) - 1) / 2
+    for _ in range(iters):
+        a, b = hi - r * (hi - lo), lo + r * (hi - lo)
+        left = gap(a) >= gap(b)
+        hi, lo = np.where(left, b, hi), np.where(left, lo, a)
+    best = 0.5 * (lo + hi)
+    ends = np.stack([np.zeros_like(best), best, np.full_like(best, float(pk_max))])
+    vals = np.stack([gap(e) for e in ends])
+    best = ends[np.argmax(vals, axis=0), np.arange(best.size)]
+    return np.where(np.max(vals, axis=0) > 0, best, 0.0)
+
+
+def check_best_user_power(student_fn: Callable, n_cases: int = 6, seed: int = 4,
+                          verbose: bool = True) -> CheckResult:
+    """Check ``student_fn(pu, pb, g_ku, g_bu, pk_max) -> p_k`` (W, shape ``(N,)``).
+
+    The answer is, for each slot, the power of a scheduled user in
+    ``[0, pk_max]`` that maximises the slot's secrecy rate; 0 where no power
+    gives a positive one.  The reference is :func:`best_user_power_reference`
+    (a search, no formula).  The cases mix slots whose best power is inside
+    the interval, at the peak, and 0 (weak jamming).
+    """
+    rng = _rng(seed)
+    pk_max = Params().pk_max
+    for _ in range(n_cases):
+        N = int(rng.integers(6, 14))
+        _zeta, _pk, pu, pb, g_ku, g_bu = _rate_case(rng, N, 1)
+        g_ku = g_ku[:, 0] * 10.0 ** rng.uniform(-1.0, 1.5, N)
+        pb = pb * (rng.random(N) > 0.25)   # some slots without jamming: best power 0
+        case = {"pu (W)": pu, "pb (W)": pb, "g_ku (1/W)": g_ku, "g_bu (1/W)": g_bu, "pk_max": pk_max}
+        got, err = _call(student_fn, pu.copy(), pb.copy(), g_ku.copy(), g_bu.copy(), pk_max)
+        if err:
+            return _fail(err, case, verbose)
+        ref = best_user_power_reference(pu, pb, g_ku, g_bu, pk_max)
+        sm = _shape_msg("the best user power", got, ref.shape)
+        if sm:
+            return _fail(sm, case, verbose)
+        u, j = pu * g_bu, pb * g_bu
+        c = 1 + u + j
+        disc = np.maximum(c ** 2 + (1 + u) * c * (u * j - j - 1), 0.0)
+        s_star = (np.sqrt(disc) - c) / (1 + u)
+        variants = {
+            "not clipped to the peak: the answer must lie in [0, pk_max]":
+                np.where(ref > 0, s_star / g_ku, 0.0),
+            "s = p_k g_ku returned instead of the power p_k = s / g_ku":
+                np.where(ref > 0, np.minimum(s_star, pk_max * g_ku), 0.0),
+            "where u j <= 1 + j no power gives a positive secrecy rate: the answer there is 0, "
+            "not the (negative or missing) root":
+                np.minimum(s_star / g_ku, pk_max),
+            "the power is always the peak pk_max: the secrecy rate falls again beyond its maximum":
+                np.full(N, pk_max),
+        }
+        why = diagnose(got, ref, variants, rtol=1e-5, atol=1e-9 * pk_max)
+        if why:
+            return _fail(f"the best user power is wrong: {why}", case, verbose)
+    return _pass(f"the best user power matches the maximiser of the secrecy rate on {n_cases} "
+                 "random cases (inside the interval, at the peak, and 0 without positive "
+                 "secrecy)", verbose)
