@@ -9,7 +9,6 @@ parts:
   - caption: The mathematics
     chapters:
       - file: book/bounds
-      - file: book/errata
   - caption: The four blocks
     chapters:
       - file: book/p1_schedule
@@ -34,5 +33,6 @@ parts:
       - file: book/glossary
   - caption: Back matter
     chapters:
+      - file: book/errata
       - file: book/equation_map
       - file: book/references
