@@ -142,6 +142,51 @@ def test_see_mistakes(fn, words):
     assert words in r.message, r.message
 
 
+# --------------------------------------------------------- best user power
+def _best_power(pu, pb, g_ku, g_bu, pk_max, clip=True, zero=True, as_s=False):
+    """The closed form of the exercise, with switches for the usual mistakes."""
+    u, j = pu * g_bu, pb * g_bu
+    c = 1 + u + j
+    q0 = u * j - j - 1
+    s = c / (1 + u) * (np.sqrt(np.maximum(1 + (1 + u) * (np.maximum(q0, 0) if zero else q0) / c,
+                                          0)) - 1)
+    p = s if as_s else s / g_ku
+    return np.minimum(p, pk_max) if clip else np.where(q0 > 0, p, 0.0)
+
+
+def test_best_user_power_reference_is_the_secrecy_rate_maximiser():
+    rng = np.random.default_rng(5)
+    pu, pb = rng.uniform(0.05, 1.6, 50), rng.uniform(0.0, 2.0, 50)
+    g_ku, g_bu = 10 ** rng.uniform(3, 6, 50), 10 ** rng.uniform(2, 4, 50)
+    best = ex.best_user_power_reference(pu, pb, g_ku, g_bu, 0.4)
+    grid = np.linspace(0, 0.4, 4001)
+    for n in range(50):
+        rate = tl.secrecy_rate(np.ones((grid.size, 1)), grid[:, None], np.full(grid.size, pu[n]),
+                               np.full(grid.size, pb[n]), np.full((grid.size, 1), g_ku[n]),
+                               np.full(grid.size, g_bu[n]))[:, 0]
+        at_best = tl.secrecy_rate(np.ones((1, 1)), np.array([[best[n]]]), pu[n:n + 1],
+                                  pb[n:n + 1], np.array([[g_ku[n]]]), g_bu[n:n + 1])[0, 0]
+        assert at_best >= rate.max() - 1e-12          # no grid point does better
+        if rate.max() == 0:
+            assert best[n] == 0.0                     # no positive secrecy: send nothing
+    assert np.allclose(best, _best_power(pu, pb, g_ku, g_bu, 0.4), rtol=1e-6, atol=1e-12)
+
+
+@pytest.mark.parametrize("kw, words", [
+    ({"clip": False}, "not clipped to the peak"),
+    ({"as_s": True}, "s = p_k g_ku returned"),
+    ({"zero": False}, "the answer there is 0"),
+])
+def test_best_user_power_mistakes(kw, words):
+    assert ex.check_best_user_power(_best_power, verbose=False).passed
+    r = ex.check_best_user_power(lambda *a: _best_power(*a, **kw), verbose=False)
+    assert not r.passed
+    assert words in r.message, r.message
+    r = ex.check_best_user_power(lambda pu, pb, g_ku, g_bu, pk_max: np.full(pu.size, pk_max),
+                                 verbose=False)
+    assert not r.passed and "always the peak" in r.message
+
+
 def test_diagnose_generic():
     assert ex.diagnose([1.0, 2.0], [1.0, 2.0]) is None
     assert "nan" in ex.diagnose([np.nan, 1.0], [1.0, 1.0])

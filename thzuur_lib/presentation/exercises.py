@@ -561,7 +561,7 @@ def check_best_user_power(student_fn: Callable, n_cases: int = 6, seed: int = 4,
             "not clipped to the peak: the answer must lie in [0, pk_max]":
                 np.where(ref > 0, s_star / g_ku, 0.0),
             "s = p_k g_ku returned instead of the power p_k = s / g_ku":
-                np.where(ref > 0, np.minimum(s_star, pk_max * g_ku), 0.0),
+                np.where(ref > 0, np.minimum(s_star, pk_max), 0.0),
             "where u j <= 1 + j no power gives a positive secrecy rate: the answer there is 0, "
             "not the (negative or missing) root":
                 np.minimum(s_star / g_ku, pk_max),
