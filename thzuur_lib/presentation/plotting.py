@@ -18,7 +18,23 @@ from ..metrics import Metrics
 # lives one layer down, in reproduce/ (presentation may import it; the reverse would not do).
 from ..reproduce.style import plot_geometry
 
-__all__ = ["plot_geometry", "plot_per_user", "constraint_table_html", "metrics_table_html"]
+__all__ = ["plot_geometry", "plot_per_user", "constraint_table_html", "metrics_table_html",
+           "COLUMN_WIDTH_IN", "BOOK_RC"]
+
+#: Width of a figure that fills the book's text column (about 680 px in a
+#: 1280 px window) at its natural size when drawn at 100 dpi, in inches.
+COLUMN_WIDTH_IN = 6.8
+
+#: matplotlib settings for the book's figures: 100 dpi, so that a figure
+#: :data:`COLUMN_WIDTH_IN` wide is shown unscaled, and 12 pt text, which is
+#: 16.7 px on the page, no smaller than the body text (16 px).  Use
+#: ``plt.rcParams.update(BOOK_RC)`` or ``matplotlib.rc_context(BOOK_RC)``.
+BOOK_RC = {
+    "figure.dpi": 100, "savefig.dpi": 100,
+    "font.size": 12, "axes.titlesize": 12, "axes.labelsize": 12,
+    "xtick.labelsize": 12, "ytick.labelsize": 12, "legend.fontsize": 12,
+    "figure.titlesize": 12,
+}
 
 
 def plot_per_user(ax, t: np.ndarray, values: np.ndarray, *, zeta: np.ndarray | None = None,

@@ -179,7 +179,7 @@ def plot_geometry(ax, params: Params, ue: np.ndarray, q: np.ndarray | None = Non
             r = np.hypot(x - qb[0], y - qb[1]) or 1.0
             off = 3.5 * np.array([x - qb[0], y - qb[1]]) / r
             ax.annotate(f"UE{k}", (x, y), xytext=(x + off[0], y + off[1]),
-                        ha="center", va="center", fontsize=10, color="tab:red")
+                        ha="center", va="center", color="tab:red")
     lim = params.R2 + 6.0
     ax.set_xlim(qb[0] - lim, qb[0] + lim)
     ax.set_ylim(qb[1] - lim, qb[1] + lim)
