@@ -16,13 +16,16 @@ parts:
       - file: book/p2_relay
       - file: book/p3_jamming
       - file: book/p4_trajectory
-      - file: book/single_block_benchmarks
   - caption: Algorithms and results
     chapters:
       - file: book/algorithms
-      - file: book/complexity
       - file: book/results
       - file: book/results_local_optima
+  - caption: Under the hood
+    chapters:
+      - file: book/under_the_hood
+      - file: book/single_block_benchmarks
+      - file: book/complexity
   - caption: Explore and practise
     chapters:
       - file: book/explore
