@@ -19,13 +19,14 @@ Three ways to place them:
 from __future__ import annotations
 
 import json
+import numbers
 import warnings
 from pathlib import Path
 
 import numpy as np
 
 from .channel import thz_gain
-from .params import Params
+from .params import COORD_LIMIT, Params
 
 __all__ = ["paper_drop", "random_drop", "user_positions", "load_ue_file", "check_users",
            "parse_drop", "UsersOutsideRingWarning"]
@@ -66,7 +67,7 @@ def check_users(params: Params, ue) -> np.ndarray:
     A user outside the drop ring ``R1 <= r <= R2`` is accepted with one
     :class:`UsersOutsideRingWarning` naming the users concerned.
     """
-    arr = np.asarray(ue, dtype=float)
+    arr = _coordinates(ue)
     if arr.ndim != 2 or arr.shape[1] != 2 or arr.shape[0] < 1:
         raise ValueError(f"user coordinates must have shape (K, 2) in m, got shape {arr.shape}")
     if arr.shape[0] != params.K:
@@ -75,6 +76,10 @@ def check_users(params: Params, ue) -> np.ndarray:
         )
     if not np.all(np.isfinite(arr)):
         raise ValueError("user coordinates must be finite numbers (m)")
+    if np.any(np.abs(arr) > COORD_LIMIT):
+        k = int(np.flatnonzero(np.any(np.abs(arr) > COORD_LIMIT, axis=1))[0])
+        raise ValueError(f"user {k + 1} at {arr[k].tolist()} m: coordinates must be at most "
+                         f"{COORD_LIMIT:g} m in size")
     r = np.linalg.norm(arr - np.asarray(params.q_b), axis=1)
     # farthest the UAV can be from each user inside C14's disc of radius R2
     d_far = np.sqrt((r + params.R2) ** 2 + params.H ** 2)
@@ -96,6 +101,39 @@ def check_users(params: Params, ue) -> np.ndarray:
             f"{params.R2} m ({which}{more} from the BS); accepted, the model is defined there",
             UsersOutsideRingWarning, stacklevel=3)
     return arr
+
+
+def _is_number(x) -> bool:
+    return isinstance(x, numbers.Real) and not isinstance(x, (bool, np.bool_))
+
+
+def _leaves(x):
+    if isinstance(x, (list, tuple)):
+        for y in x:
+            yield from _leaves(y)
+    else:
+        yield x
+
+
+def _coordinates(ue) -> np.ndarray:
+    """``ue`` as a float array; ``ValueError`` for strings, booleans or other non-numbers.
+
+    ``numpy.asarray(..., dtype=float)`` alone would read ``"25"`` as 25.0 and
+    ``True`` as 1.0.
+    """
+    if isinstance(ue, np.ndarray):
+        if ue.dtype.kind not in "iuf":
+            raise ValueError(f"user coordinates must be numbers (m), got an array of {ue.dtype}")
+        return ue.astype(float)
+    bad = next((x for x in _leaves(ue) if not _is_number(x)), None) \
+        if isinstance(ue, (list, tuple)) else ue
+    if bad is not None or not isinstance(ue, (list, tuple)):
+        raise ValueError(f"user coordinates must be numbers (m), got {bad!r} "
+                         f"({type(bad).__name__})")
+    try:
+        return np.asarray(ue, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError("user coordinates must be a list of [x, y] pairs of numbers (m)") from None
 
 
 def parse_drop(drop) -> str | int:
@@ -146,20 +184,70 @@ def user_positions(params: Params, drop: str | int | None = "paper", seed: int |
     return paper_drop(params) if drop == "paper" else random_drop(params, drop)
 
 
+def _refuse_duplicates(pairs):
+    keys = [k for k, _ in pairs]
+    dup = next((k for k in keys if keys.count(k) > 1), None)
+    if dup is not None:
+        raise _FileError(f"the key {dup!r} appears twice in one object")
+    return dict(pairs)
+
+
+def _refuse_constant(name):
+    raise _FileError(f"{name} is not a number (JSON has no {name})")
+
+
+class _FileError(Exception):
+    """What is wrong with the content of a ``--ue-file`` (without the file's name)."""
+
+
 def load_ue_file(path: str | Path) -> np.ndarray:
-    """Read ``{"ue": [[x1, y1], ...]}`` (m) from a JSON file; ``(K, 2)`` array."""
+    """Read ``{"ue": [[x1, y1], ...]}`` (m) from a JSON file; ``(K, 2)`` array.
+
+    Every error names the file and is one ``ValueError``: a missing file, a
+    folder, an unreadable file, bytes that are not UTF-8 text, invalid JSON,
+    a key given twice (JSON's "the last one wins" would hide the first),
+    ``NaN`` / ``Infinity``, and coordinates that are strings or booleans.
+    """
+    what = f"--ue-file {path}"
+    p = Path(path)
     try:
-        data = json.loads(Path(path).read_text())
+        raw = p.read_bytes()
     except FileNotFoundError:
-        raise ValueError(f"--ue-file {path}: no such file") from None
-    except json.JSONDecodeError as exc:
-        raise ValueError(f"--ue-file {path}: not valid JSON ({exc.msg} at line {exc.lineno})") from None
-    if not isinstance(data, dict) or "ue" not in data:
-        raise ValueError(f'--ue-file {path}: expected an object {{"ue": [[x, y], ...]}} in metres')
+        raise ValueError(f"{what}: no such file") from None
+    except IsADirectoryError:
+        raise ValueError(f"{what} is a folder; give a JSON file") from None
+    except OSError as exc:
+        raise ValueError(f"{what}: cannot be read ({exc.strerror or exc})") from None
     try:
-        arr = np.asarray(data["ue"], dtype=float)
-    except (TypeError, ValueError):
-        raise ValueError(f'--ue-file {path}: "ue" must be a list of [x, y] pairs of numbers') from None
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise ValueError(f"{what}: not a text file (byte 0x{raw[exc.start]:02x} at position "
+                         f"{exc.start} is not UTF-8); expected JSON") from None
+    try:
+        data = json.loads(text, object_pairs_hook=_refuse_duplicates,
+                          parse_constant=_refuse_constant)
+    except json.JSONDecodeError as exc:
+        raise ValueError(f"{what}: not valid JSON ({exc.msg} at line {exc.lineno})") from None
+    except _FileError as exc:
+        raise ValueError(f"{what}: {exc}") from None
+    except RecursionError:
+        raise ValueError(f"{what}: nested too deeply to be a list of users") from None
+    if not isinstance(data, dict) or "ue" not in data:
+        raise ValueError(f'{what}: expected an object {{"ue": [[x, y], ...]}} in metres')
+    ue = data["ue"]
+    if not isinstance(ue, list) or not all(isinstance(u, list) for u in ue):
+        raise ValueError(f'{what}: "ue" must be a list of [x, y] pairs of numbers')
+    for k, u in enumerate(ue):
+        bad = next((x for x in u if not _is_number(x)), None)
+        if bad is not None:
+            raise ValueError(f'{what}: user {k + 1} has {json.dumps(bad)} ({type(bad).__name__}); '
+                             'coordinates must be numbers in metres')
+    try:
+        arr = np.asarray(ue, dtype=float)
+    except (TypeError, ValueError, OverflowError):
+        raise ValueError(f'{what}: "ue" must be a list of [x, y] pairs of numbers') from None
     if arr.ndim != 2 or arr.shape[1] != 2 or arr.shape[0] < 1:
-        raise ValueError(f'--ue-file {path}: "ue" must be a non-empty list of [x, y] pairs, got shape {arr.shape}')
+        raise ValueError(f'{what}: "ue" must be a non-empty list of [x, y] pairs, got shape {arr.shape}')
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"{what}: coordinates must be finite numbers (m)")
     return arr

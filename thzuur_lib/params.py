@@ -19,17 +19,26 @@ Two choices deserve a word:
   rounded).  The printed ``P0 = 79.856 W`` and ``Pi = 88.63 W`` follow from
   the rounded value, so ``A`` is an input that defaults to 0.503 m^2; set
   ``A=0.50265`` (or any value) to change it.
+
+Every input is checked when a :class:`Params` is made, before anything is
+computed: a real number (not a string, not a boolean), finite, inside the
+wide physical range of :data:`RANGES`, and small enough for this machine's
+memory (:func:`check_size`: N slots and K users need about
+N (256 + 64 K) KiB).
 """
 from __future__ import annotations
 
 import dataclasses
 import math
+import numbers
+import os
 from dataclasses import dataclass
 from typing import Any, Mapping
 
 import numpy as np
 
-__all__ = ["Params", "C13_MODES", "C3_MODES", "BETA0_MODES", "SPEED_OF_LIGHT"]
+__all__ = ["Params", "C13_MODES", "C3_MODES", "BETA0_MODES", "SPEED_OF_LIGHT", "RANGES",
+           "machine_memory_bytes", "run_memory_bytes", "check_size"]
 
 SPEED_OF_LIGHT = 299_792_458.0  # m/s
 C13_MODES = ("per-slot", "physical")
@@ -39,6 +48,101 @@ BETA0_MODES = ("table", "formula")
 
 def _db_to_lin(db: float) -> float:
     return 10.0 ** (db / 10.0)
+
+
+#: The range ``(low, high)`` (both included) of every numeric input, in its unit.  Wide
+#: on purpose: they refuse what no UAV, radio or atmosphere has (and what would overflow
+#: the model's formulas), nothing a study could want.  Thermal noise at 290 K is
+#: -174 dBm/Hz (Table 1: -196); a reference gain at 1 m is below 0 dB; THz absorption
+#: stays below 1 1/m even in humid air; eps1 and eps2 are relative tolerances.  ``K``
+#: (an integer >= 1) and the number of slots N = T / dt are bounded by the machine's
+#: memory instead (:func:`check_size`).
+RANGES = {
+    "sigma2_dbm_hz": (-250.0, -100.0), "f_hz": (1e9, 1e14), "B_hz": (1.0, 1e13),
+    "beta0_db": (-200.0, 0.0), "a_f": (0.0, 1.0),
+    "pk_ave": (1e-6, 1e3), "pk_max": (1e-6, 1e3), "pu_ave": (1e-6, 1e3),
+    "pu_max": (1e-6, 1e3), "pb_ave": (1e-6, 1e3), "pb_max": (1e-6, 1e3),
+    "H": (1e-3, 1e4), "R1": (0.0, 1e6), "R2": (1e-3, 1e6), "P_lim": (1e-3, 1e6),
+    "v_max": (1e-3, 1e3), "a_max": (1e-3, 1e4), "Omega": (1e-3, 1e5), "r_rotor": (1e-3, 100.0),
+    "rho": (1e-3, 100.0), "s": (1e-4, 1.0), "A": (1e-4, 1e4), "d0": (1e-4, 100.0),
+    "delta": (1e-4, 1.0), "k_i": (0.0, 100.0), "W": (1e-3, 1e7), "T": (1e-6, 1e9),
+    "dt": (1e-9, 1e4), "eps1": (1e-12, 0.5), "eps2": (1e-12, 0.5),
+}
+#: Bound on each coordinate of q_I and q_b, m.
+COORD_LIMIT = 1e6
+
+#: Memory of one run (measured: peak RSS of an MSEE-Seq pass over the four blocks,
+#: 2026-12-16, N from 100 to 400 and K from 5 to 20: 54 to 64 KiB per slot and user at
+#: K = 5, 28 at K = 20), bounded by N (KIB_PER_SLOT + KIB_PER_SLOT_USER K) KiB.
+KIB_PER_SLOT, KIB_PER_SLOT_USER = 256, 64
+#: The share of the machine's memory one run may need.
+MEMORY_SHARE = 0.5
+
+
+def machine_memory_bytes() -> int:
+    """This machine's physical memory, bytes (8 GiB when the system does not say)."""
+    try:
+        return int(os.sysconf("SC_PAGE_SIZE")) * int(os.sysconf("SC_PHYS_PAGES"))
+    except (AttributeError, OSError, ValueError):
+        return 8 * 2 ** 30
+
+
+def run_memory_bytes(N: int, K: int) -> int:
+    """About the most memory one run needs with N slots and K users, bytes."""
+    return int(N) * (KIB_PER_SLOT + KIB_PER_SLOT_USER * int(K)) * 1024
+
+
+def _big(n: int) -> str:
+    """An integer of any size, written out up to 12 digits, in 3-digit scientific form above."""
+    digits = str(int(n))
+    if len(digits) <= 12:
+        return digits
+    return f"{digits[0]}.{digits[1:3]}e+{len(digits) - 1:02d}"
+
+
+def _gib(n_bytes: int) -> str:
+    """``n_bytes`` in GiB, 3 significant digits, for integers of any size."""
+    try:
+        return f"{n_bytes / 2 ** 30:.3g}"
+    except OverflowError:
+        digits = str(n_bytes // 2 ** 30)
+        return f"{digits[0]}.{digits[1:3]}e+{len(digits) - 1:02d}"
+
+
+def check_size(N: int, K: int, T=None, dt=None) -> None:
+    """``ValueError`` when N slots and K users need more than half this machine's memory.
+
+    The message gives the numbers: the memory needed (:func:`run_memory_bytes`),
+    the machine's (:func:`machine_memory_bytes`), and the largest N (for this
+    K) and K (for this N) that fit.
+    """
+    mem = machine_memory_bytes()
+    cap = int(MEMORY_SHARE * mem)
+    need = run_memory_bytes(N, K)
+    if need <= cap:
+        return
+    per_slot = (KIB_PER_SLOT + KIB_PER_SLOT_USER * int(K)) * 1024
+    n_max = cap // per_slot
+    k_max = (cap // (int(N) * 1024) - KIB_PER_SLOT) // KIB_PER_SLOT_USER
+    slots = f"N = {_big(N)} slots" + (f" (T = {T!r} s / dt = {dt!r} s)" if T is not None else "")
+    fixes = []
+    if n_max >= 2:
+        fixes.append(f"at most N = {n_max} slots with K = {_big(K)} (lower T or raise dt)")
+    if k_max >= 1:
+        fixes.append(f"at most K = {k_max} users with N = {_big(N)}")
+    raise ValueError(
+        f"{slots} and K = {_big(K)} users need about {_gib(need)} GiB (N (256 + 64 K) KiB), more "
+        f"than half of this machine's {mem / 2 ** 30:.1f} GiB of memory: "
+        + (" or ".join(fixes) if fixes else "lower N and K"))
+
+
+class _Unreadable(Exception):
+    """A value of ``with_strings`` that reads as a number but cannot be this parameter."""
+
+
+def _is_number(val) -> bool:
+    """A real number, not a string and not a boolean."""
+    return isinstance(val, numbers.Real) and not isinstance(val, (bool, np.bool_))
 
 
 @dataclass(frozen=True)
@@ -170,24 +274,22 @@ class Params:
 
     # ------------------------------------------------------------------ checks
     def __post_init__(self) -> None:
-        object.__setattr__(self, "q_I", tuple(float(x) for x in self.q_I))
-        object.__setattr__(self, "q_b", tuple(float(x) for x in self.q_b))
-        if len(self.q_I) != 2 or len(self.q_b) != 2:
-            raise ValueError("q_I and q_b must be 2-D points [x, y] in m")
-        positive = [
-            "f_hz", "B_hz", "pk_ave", "pk_max", "pu_ave", "pu_max", "pb_ave",
-            "pb_max", "H", "R2", "P_lim", "v_max", "a_max", "Omega",
-            "r_rotor", "rho", "s", "A", "d0", "delta", "W", "T", "dt", "eps1",
-            "eps2",
-        ]
-        for name in positive:
+        for name in ("q_I", "q_b"):
+            val = self.__dict__[name]
+            pts = list(val) if isinstance(val, (tuple, list, np.ndarray)) else None
+            if pts is None or len(pts) != 2:
+                raise ValueError("q_I and q_b must be 2-D points [x, y] in m")
+            if not all(_is_number(x) and math.isfinite(x) and abs(x) <= COORD_LIMIT
+                       for x in pts):
+                raise ValueError(f"{name} must be two finite numbers [x, y] of at most "
+                                 f"{COORD_LIMIT:g} m in size, got {val!r}")
+            object.__setattr__(self, name, tuple(float(x) for x in pts))
+        for name, (lo, hi) in RANGES.items():
             val = getattr(self, name)
-            if not (isinstance(val, (int, float)) and math.isfinite(val) and val > 0):
-                raise ValueError(f"{name} must be a finite number > 0, got {val!r}")
-        for name in ("a_f", "k_i", "R1"):
-            val = getattr(self, name)
-            if not (math.isfinite(val) and val >= 0):
-                raise ValueError(f"{name} must be a finite number >= 0, got {val!r}")
+            if not (_is_number(val) and math.isfinite(val) and lo <= val <= hi):
+                unit = self.UNITS.get(name, "")
+                raise ValueError(f"{name} must be a finite number in [{lo:g}, {hi:g}]"
+                                 f"{' ' + unit if unit else ''}, got {val!r}")
         for ave, peak in (("pk_ave", "pk_max"), ("pu_ave", "pu_max"), ("pb_ave", "pb_max")):
             if getattr(self, peak) < getattr(self, ave):
                 raise ValueError(
@@ -203,6 +305,7 @@ class Params:
             raise ValueError(
                 f"T must be a multiple of dt with T/dt >= 2 slots, got T={self.T!r} s, dt={self.dt!r} s"
             )
+        check_size(self.N, self.K, self.T, self.dt)
         if self.beta0_mode not in BETA0_MODES:
             raise ValueError(f"beta0_mode must be one of {BETA0_MODES}, got {self.beta0_mode!r}")
         if self.c3_mode not in C3_MODES:
@@ -312,9 +415,39 @@ class Params:
         "U_tip": "m/s", "P_hover": "W", "R_u": "m", "dv_max": "m/s per slot",
     }
 
+    #: What each derived constant is computed from (the inputs to change instead).
+    DERIVED_FROM = {
+        "N": "T and dt", "beta0": "beta0_db (or beta0_mode=formula and f_hz)",
+        "beta0_formula": "f_hz", "sigma2_w_hz": "sigma2_dbm_hz", "N0": "sigma2_dbm_hz and B_hz",
+        "P0": "delta, rho, s, A, Omega and r_rotor", "nu0": "W, rho and A",
+        "Pi": "k_i, W, rho and A", "U_tip": "Omega and r_rotor",
+        "P_hover": "P0 + Pi (delta, rho, s, A, Omega, r_rotor, k_i, W)", "R_u": "q_I and q_b",
+        "dv_max": "a_max, c13_mode and dt",
+    }
+
+    def _derived_error(self, name: str, text=None) -> ValueError:
+        """The error for an attempt to set the derived constant ``name``."""
+        now = getattr(self, name)
+        if name != "N":
+            return ValueError(f"{name} is derived from {self.DERIVED_FROM[name]} (now {now:g}); "
+                              f"change {'it' if ' ' not in self.DERIVED_FROM[name] else 'them'} "
+                              "instead")
+        msg = f"N is derived: N = T / dt (now {now} = {self.T:g} s / {self.dt:g} s); "
+        hint = ""
+        try:
+            want = float(text)
+            if math.isfinite(want) and want == int(want) and want >= 2:
+                hint = f", e.g. T={int(want) * self.dt:g} for N = {int(want)} slots of dt = {self.dt:g} s"
+        except (TypeError, ValueError):
+            pass
+        return ValueError(msg + "change T or dt instead" + hint)
+
     def replace(self, **changes: Any) -> "Params":
         """A copy with some fields changed; unknown names raise ``ValueError``."""
         names = {f.name for f in dataclasses.fields(self)}
+        for key in changes:
+            if key in self.DERIVED_FROM:
+                raise self._derived_error(key, changes[key])
         unknown = sorted(set(changes) - names)
         if unknown:
             raise ValueError(
@@ -323,10 +456,17 @@ class Params:
         return dataclasses.replace(self, **changes)
 
     def with_strings(self, assignments: Mapping[str, str]) -> "Params":
-        """A copy with fields set from strings (``{"T": "7", "q_I": "25,0"}``)."""
+        """A copy with fields set from strings (``{"T": "7", "q_I": "25,0"}``).
+
+        Numbers are read with ``float``; ``nan`` and ``inf`` are read, then
+        refused by the checks of :meth:`__post_init__` like any value out of
+        range.  A derived name (``N``) says what to change instead.
+        """
         names = {f.name: f for f in dataclasses.fields(self)}
         changes: dict[str, Any] = {}
         for key, text in assignments.items():
+            if key in self.DERIVED_FROM:
+                raise self._derived_error(key, text)
             if key not in names:
                 raise ValueError(
                     f"unknown parameter name {key!r}; valid names: {sorted(names)}"
@@ -340,11 +480,15 @@ class Params:
                     changes[key] = str(text)
                 elif isinstance(current, int) and not isinstance(current, bool):
                     val = float(text)
+                    if not math.isfinite(val):
+                        raise _Unreadable(f"{key} must be a finite integer >= 1, got {text!r}")
                     if val != int(val):
                         raise ValueError
                     changes[key] = int(val)
                 else:
                     changes[key] = float(text)
+            except _Unreadable as exc:
+                raise ValueError(str(exc)) from None
             except ValueError:
                 raise ValueError(
                     f"cannot read {key}={text!r}: expected {type(current).__name__}"

@@ -179,7 +179,14 @@ def default_mi_jobs() -> int:
     import multiprocessing
     env = os.environ.get("THZUUR_MI_JOBS", "").strip()
     if env:
-        return max(1, int(env))
+        try:
+            n = int(env)
+        except ValueError:
+            n = 0
+        if n < 1:
+            raise ValueError(f"THZUUR_MI_JOBS must be a positive integer (threads of an MSEE-MI "
+                             f"round), got {env!r}")
+        return n
     if multiprocessing.current_process().name != "MainProcess":
         return 1
     return 2 if (os.cpu_count() or 1) >= 2 else 1
