@@ -8,6 +8,7 @@ from __future__ import annotations
 import importlib.util
 import os
 import re
+import signal
 import subprocess
 import sys
 from pathlib import Path
@@ -36,6 +37,17 @@ kernelspec:
   name: python3
 ---
 """
+
+
+def default_sigint() -> None:
+    """``preexec_fn`` of a child process that must receive Ctrl-C: SIGINT back to its default.
+
+    A process started with SIGINT ignored (a background job of a non-interactive
+    shell, as a script or a CI runner may start pytest) passes the ignore on to
+    its children, and Python keeps it, so a SIGINT sent to the child would
+    never arrive.
+    """
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
 
 
 def load_tool(name: str):

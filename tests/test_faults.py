@@ -22,7 +22,7 @@ from pathlib import Path
 
 import pytest
 
-from setups import TINY
+from setups import TINY, default_sigint
 from thzuur_lib import reproduce as R
 from thzuur_lib.reproduce import cache as RC
 from thzuur_lib import schemes as S
@@ -68,9 +68,12 @@ def _start(out, cache, sleep=0.25, die_at=None, extra=()):
     env.pop("THZUUR_STUB_DIE_AT", None)
     if die_at is not None:
         env["THZUUR_STUB_DIE_AT"] = str(die_at)
+    # SIGINT back to its default in the child: pytest may run with it ignored (a background
+    # job of a non-interactive shell), and the child would inherit the ignore
     return subprocess.Popen([sys.executable, str(HERE), *ARGS, "--out", str(out),
                              "--cache", str(cache), *extra], cwd=ROOT, env=env,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            preexec_fn=default_sigint)
 
 
 def _run(out, cache, **kw):
@@ -237,10 +240,14 @@ def _damage(kind: str, path: Path) -> None:
         path.write_text(json.dumps(d))
     elif kind == "not-a-run":
         path.write_text("[1, 2, 3]")
+    elif kind == "no-checksum":                 # a whole run, but nothing vouches for it
+        d = json.loads(text)
+        assert d.pop(RC._CHECKSUM)
+        path.write_text(json.dumps(d))
 
 
 @pytest.mark.parametrize("kind", ["truncated", "empty", "binary", "flipped", "other-run",
-                                  "not-a-run"])
+                                  "not-a-run", "no-checksum"])
 def test_damaged_file_is_detected_reported_and_recomputed(kind, stubbed, tmp_path):
     p = TINY
     a = R.run_cached("msee-mi", p, cache_dir=tmp_path)
@@ -258,17 +265,19 @@ def test_damaged_file_is_detected_reported_and_recomputed(kind, stubbed, tmp_pat
     assert c["msee_mbit_per_joule"] == a["msee_mbit_per_joule"]
 
 
-def test_entries_without_a_checksum_are_still_read(stubbed, tmp_path):
+def test_an_entry_without_a_checksum_is_never_used(stubbed, tmp_path):
+    """One edited to double its MSEE, its checksum removed, was once reported as a gain."""
     p = TINY
-    a = R.run_cached("initial", p, cache_dir=tmp_path)
-    path = tmp_path / "initial" / f"{a['cache_key']}.json"
+    a = R.run_cached("msee-mi", p, cache_dir=tmp_path)
+    path = tmp_path / "msee-mi" / f"{a['cache_key']}.json"
     d = json.loads(path.read_text())
-    assert d.pop(RC._CHECKSUM)                   # written with a checksum ...
-    path.write_text(json.dumps(d))              # ... and an older file without one
-    with warnings.catch_warnings():
-        warnings.simplefilter("error", R.CacheCorruptionWarning)
-        b = R.run_cached("initial", p, cache_dir=tmp_path)
-    assert b["cache_hit"] is True and len(stubbed) == 1 and RC._CHECKSUM not in b
+    d.pop(RC._CHECKSUM)
+    d["msee_mbit_per_joule"] *= 2
+    path.write_text(json.dumps(d))
+    with pytest.warns(R.CacheCorruptionWarning, match="has no checksum; moved to"):
+        b = R.run_cached("msee-mi", p, cache_dir=tmp_path)
+    assert b["cache_hit"] is False and len(stubbed) == 2
+    assert b["msee_mbit_per_joule"] == a["msee_mbit_per_joule"]
 
 
 def test_damaged_file_is_reported_once_by_run_many_and_the_cli(stubbed, tmp_path, capsys):
@@ -287,6 +296,50 @@ def test_damaged_file_is_reported_once_by_run_many_and_the_cli(stubbed, tmp_path
     assert rc == 0
     lines = [ln for ln in err.splitlines() if "warning" in ln]
     assert len(lines) == 1 and "fails its checksum" in lines[0] and "recomputing" in lines[0]
+
+
+# ------------------------------------------------- reproduce's output folder
+def _folder(out: Path) -> dict:
+    return {f.name: f.read_bytes() for f in sorted(out.iterdir())}
+
+
+@pytest.mark.parametrize("when", ["writing", "moving"])
+def test_an_interrupted_reproduce_leaves_no_mix_that_looks_complete(when, stubbed, tmp_path,
+                                                                      monkeypatch):
+    """A finished tiny run, then a reduced one interrupted while it writes its files."""
+    from thzuur_lib.reproduce import pipeline
+    out, cache = tmp_path / "out", tmp_path / "cache"
+    R.reproduce(out, mode="tiny", figures=["montecarlo"], progress=False, cache_dir=cache)
+    before = _folder(out)
+    assert json.loads(before["summary.json"])["mode"] == "tiny"
+    if when == "writing":       # Ctrl-C once montecarlo.csv is written, before summary.json
+        real = pipeline.montecarlo_table
+
+        def table(*a, **k):
+            real(*a, **k)
+            raise KeyboardInterrupt
+        monkeypatch.setattr(pipeline, "montecarlo_table", table)
+    else:                       # Ctrl-C after the first file is moved into place
+        real_replace, moved = os.replace, []
+
+        def replace(src, dst):
+            if Path(dst).parent == out:       # the output folder's files, not the cache's
+                if moved:
+                    raise KeyboardInterrupt
+                moved.append(dst)
+            return real_replace(src, dst)
+        monkeypatch.setattr(pipeline.os, "replace", replace)
+    with pytest.raises(KeyboardInterrupt):
+        R.reproduce(out, mode="reduced", figures=["montecarlo"], progress=False, cache_dir=cache)
+    after = _folder(out)
+    assert not [n for n in after if n.startswith(".reproduce-")]   # no temporary folder left
+    if when == "writing":       # nothing of the interrupted run reached the folder
+        assert after == before
+    else:                       # a mix, but without summary.json: it does not look finished
+        assert "summary.json" not in after
+    monkeypatch.undo()
+    R.reproduce(out, mode="reduced", figures=["montecarlo"], progress=False, cache_dir=cache)
+    assert json.loads((out / "summary.json").read_text())["mode"] == "reduced"
 
 
 if __name__ == "__main__":  # the stub entry point used by the subprocess tests

@@ -15,6 +15,11 @@ are imported on demand.
 """
 import importlib as _importlib
 
+from . import interrupt as _interrupt
+
+if _interrupt.started_as_command():  # python -m thzuur_lib: Ctrl-C while importing -> one line, 130
+    _interrupt.exit_on_sigint_while_starting()
+
 from .params import Params, C13_MODES, C3_MODES, BETA0_MODES, SPEED_OF_LIGHT
 from .geometry import (paper_drop, random_drop, user_positions, load_ue_file, check_users,
                        parse_drop)

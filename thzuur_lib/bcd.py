@@ -199,21 +199,19 @@ def run_max_improvement(design: Design, params: Params, ue: np.ndarray, blocks: 
     tight = False
     t0 = time.perf_counter()
     records = []
-    parallel = None
+    pool = contextlib.nullcontext()
     quiet = contextlib.nullcontext()
     if n_jobs != 1 and len(blocks) > 1:
-        from joblib import Parallel
-
+        from .interrupt import ThreadPool
         from .solver import quiet_inaccurate
-        parallel = Parallel(n_jobs=n_jobs, backend="threading")
+        pool = ThreadPool(n_jobs)     # non-daemon threads, stopped cleanly by Ctrl-C
         quiet = quiet_inaccurate()    # the solver's warning filter, once for all threads
-    with _bar(progress, max_iter, desc) as bar, quiet:
+    with _bar(progress, max_iter, desc) as bar, quiet, pool as parallel:
         for it in range(1, max_iter + 1):
             if parallel is not None:
-                from joblib import delayed
-                outs = parallel(delayed(_solve_one)(b, design, params, ue, objective, cur,
-                                                    _options(b, opts, tight, *phase_opts))
-                                for b in blocks)
+                outs = parallel.map(_solve_one, [(b, design, params, ue, objective, cur,
+                                                  _options(b, opts, tight, *phase_opts))
+                                                 for b in blocks])
             else:
                 outs = [_solve_one(b, design, params, ue, objective, cur,
                                    _options(b, opts, tight, *phase_opts)) for b in blocks]

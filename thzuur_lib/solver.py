@@ -9,7 +9,15 @@
    ``optimal_inaccurate`` or numerical-error exits on badly scaled
    exponential-cone models;
 3. SCS (installed with cvxpy), a first-order conic solver
-   (``max_iters=5000, eps_abs=eps_rel=1e-6``: a rescue, not a precise answer).
+   (``max_iters=5000, eps_abs=eps_rel=1e-6``: a rescue, not a precise answer),
+   through :data:`SCS_SOLVER`.
+
+Ctrl-C is never counted as a failed solve: SCS catches SIGINT itself and
+returns the status ``"interrupted"``, which :class:`SCS` turns into a
+``KeyboardInterrupt``, and :func:`solve_problem` calls
+:func:`thzuur_lib.interrupt.check` before and after every attempt, so an
+interrupt that a library swallowed, or the shutdown of MSEE-MI's thread pool,
+stops the run at its next solve.
 
 Every Clarabel attempt goes through :data:`CLARABEL`, an instance of
 :class:`Clarabel`: cvxpy's Clarabel interface with a faster reordering of a
@@ -45,9 +53,12 @@ import numpy as np
 from cvxpy.constraints import SOC, ExpCone, NonNeg, Zero
 from cvxpy.reductions.dcp2cone.cone_matrix_stuffing import ParamConeProg
 from cvxpy.reductions.solvers.conic_solvers.clarabel_conif import CLARABEL as _CvxpyClarabel
+from cvxpy.reductions.solvers.conic_solvers.scs_conif import SCS as _CvxpySCS
+
+from . import interrupt
 
 __all__ = ["SolveInfo", "solve_problem", "ATTEMPTS", "CLARABEL_BASE", "quiet_inaccurate",
-           "Clarabel", "CLARABEL", "gap_attempts"]
+           "Clarabel", "CLARABEL", "gap_attempts", "SCS", "SCS_SOLVER"]
 
 
 def _spacing_rows(spacing: int, streak: int, num_blocks: int, offset: int) -> np.ndarray:
@@ -145,6 +156,34 @@ class Clarabel(_CvxpyClarabel):
 #: The solver instance every Clarabel attempt uses.
 CLARABEL = Clarabel()
 
+#: SCS's status code for "interrupted" (SIGINT during the solve), versions 2 and 3.
+_SCS_INTERRUPTED = -5
+
+
+class SCS(_CvxpySCS):
+    """cvxpy's SCS interface, except that an interrupted solve raises ``KeyboardInterrupt``.
+
+    SCS handles SIGINT itself while it iterates and returns the status
+    ``"interrupted"``; cvxpy maps that to a solver error, which the fallback
+    chain would count as a failed attempt and go on.  Registered under its
+    own name, as cvxpy requires for a custom solver.
+    """
+
+    def name(self):
+        return "SCS_THZUUR"
+
+    def invert(self, solution, inverse_data):
+        info = solution.get("info", {}) if isinstance(solution, dict) else {}
+        code = info.get("status_val", info.get("statusVal"))
+        if code == _SCS_INTERRUPTED or str(info.get("status", "")).lower() == "interrupted":
+            interrupt.record()
+            raise KeyboardInterrupt("SCS was interrupted (SIGINT)")
+        return super().invert(solution, inverse_data)
+
+
+#: The solver instance of the SCS attempt.
+SCS_SOLVER = SCS()
+
 #: Settings shared by every Clarabel attempt (see the module docstring).
 CLARABEL_BASE = {"direct_solve_method": "faer", "max_threads": 1}
 
@@ -153,7 +192,7 @@ ATTEMPTS = (
     ("clarabel-robust", CLARABEL, {**CLARABEL_BASE, "max_iter": 400,
                                        "static_regularization_constant": 1e-7,
                                        "tol_gap_abs": 1e-7, "tol_gap_rel": 1e-7, "tol_feas": 1e-7}),
-    ("scs", cp.SCS, {"max_iters": 5000, "eps_abs": 1e-6, "eps_rel": 1e-6}),
+    ("scs", SCS_SOLVER, {"max_iters": 5000, "eps_abs": 1e-6, "eps_rel": 1e-6}),
 )
 
 
@@ -228,6 +267,14 @@ def _installed() -> frozenset:
     return frozenset(cp.installed_solvers())
 
 
+def _is_installed(solver) -> bool:
+    if isinstance(solver, str):
+        return solver in _installed()
+    if isinstance(solver, _CvxpySCS):
+        return _CvxpySCS().name() in _installed()
+    return True
+
+
 def solve_problem(prob: cp.Problem, attempts=ATTEMPTS, accept=None) -> SolveInfo:
     """Solve ``prob`` through the fallback chain; never raises ``SolverError``.
 
@@ -243,9 +290,10 @@ def solve_problem(prob: cp.Problem, attempts=ATTEMPTS, accept=None) -> SolveInfo
     info = SolveInfo()
     t0 = time.perf_counter()
     for name, solver, opts in attempts:
-        if isinstance(solver, str) and solver not in _installed():
+        if not _is_installed(solver):
             info.log.append(f"{name}: not installed")
             continue
+        interrupt.check()       # an interrupt recorded but swallowed, or the pool stops
         t_attempt = time.perf_counter()
         try:
             with _quiet():
@@ -259,6 +307,7 @@ def solve_problem(prob: cp.Problem, attempts=ATTEMPTS, accept=None) -> SolveInfo
             status = prob.status
         except (cp.error.SolverError, ArithmeticError, ValueError) as exc:
             status = f"error: {type(exc).__name__}: {str(exc)[:120]}"
+        interrupt.check()       # a SIGINT the solver or cvxpy swallowed during the attempt
         wall_attempt = time.perf_counter() - t_attempt
         stats = getattr(prob, "solver_stats", None)
         if stats is not None and stats.solve_time is not None:

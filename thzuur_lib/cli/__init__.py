@@ -6,8 +6,13 @@ the experiments of :mod:`thzuur_lib.reproduce`, are in
 
 Bad input exits with status 2 and a one-line message on stderr, before any
 computation: output paths are checked first (:func:`check_output_file`,
-:func:`check_output_dir`).  Warnings about accepted input (users outside
-the drop ring) are printed as one ``warning:`` line each.
+:func:`check_output_dir`), then every parameter, coordinate and
+environment variable.  Warnings about accepted input (users outside the
+drop ring, more ``--jobs`` than cores) are printed as one ``warning:`` line
+each.  Result files are written atomically (:func:`write_result`); one that
+cannot be written after all is one line, and the results are saved
+elsewhere first.  Ctrl-C at any moment ends every command with one line and
+status 130 (:mod:`thzuur_lib.interrupt`).
 """
 from __future__ import annotations
 
@@ -19,12 +24,14 @@ import tempfile
 import warnings
 from pathlib import Path
 
+from .. import interrupt
 from .. import schemes as _schemes
-from ..geometry import load_ue_file, parse_drop, user_positions
+from ..geometry import check_users, load_ue_file, parse_drop, user_positions
 from ..params import Params
 
-__all__ = ["main", "build_parser", "check_output_file", "check_output_dir",
-           "add_reproduce_parser", "cmd_reproduce", "add_stress_parser", "cmd_stress"]
+__all__ = ["main", "build_parser", "check_output_file", "check_output_dir", "check_jobs",
+           "write_result", "add_reproduce_parser", "cmd_reproduce", "add_stress_parser",
+           "cmd_stress"]
 
 PROG = "python -m thzuur_lib"
 
@@ -42,7 +49,8 @@ def check_output_file(path, flag: str = "--json") -> Path:
     """Check, before any computation, that a result file can be written at ``path``.
 
     The folder must exist and be writable, and ``path`` must not be a
-    folder; ``ValueError`` (one line) otherwise.  Nothing is created.
+    folder; a symbolic link is followed (a broken one is refused);
+    ``ValueError`` (one line) otherwise.  Nothing is created.
     """
     p = Path(path)
     what = f"{flag} {path}"
@@ -50,6 +58,14 @@ def check_output_file(path, flag: str = "--json") -> Path:
         raise ValueError(f"{flag} needs a file name")
     if p.is_dir():
         raise ValueError(f"{what} is a directory; give a file name")
+    if p.is_symlink() and not p.exists():
+        raise ValueError(f"{what} is a broken symbolic link (to {os.readlink(p)}); remove it "
+                         "or give another file name")
+    real = Path(os.path.realpath(p))
+    if real.exists() and not real.is_file():   # a device or a pipe: written directly
+        if not os.access(real, os.W_OK):
+            raise ValueError(f"{what}: not writable")
+        return p
     parent = p.parent if str(p.parent) else Path(".")
     if not parent.exists():
         raise ValueError(f"{what}: the folder {parent} does not exist")
@@ -57,8 +73,43 @@ def check_output_file(path, flag: str = "--json") -> Path:
         raise ValueError(f"{what}: {parent} is not a folder")
     if p.exists() and not os.access(p, os.W_OK):
         raise ValueError(f"{what}: the file exists and is not writable")
-    _probe_writable(parent, what)
+    _probe_writable(real.parent, what)
     return p
+
+
+def write_result(path, payload, flag: str = "--json") -> None:
+    """Write ``payload`` as JSON to ``path`` atomically (the old file or the new one, never half).
+
+    If the write fails anyway (a full disk, a file system gone read-only),
+    the JSON is saved to a new file in the system's temporary folder and a
+    one-line ``ValueError`` names both, so no computed result is lost.
+    """
+    from ..reproduce.cache import write_atomic
+    text = json.dumps(payload, indent=1)
+    try:
+        write_atomic(path, text)
+    except OSError as exc:
+        why = exc.strerror or str(exc)
+        try:
+            fd, saved = tempfile.mkstemp(prefix="thzuur-results-", suffix=".json")
+            with os.fdopen(fd, "w") as fh:
+                fh.write(text)
+            kept = f"the results are saved in {saved} instead"
+        except OSError:
+            kept = "they could not be saved elsewhere either (they are printed above)"
+        raise ValueError(f"{flag} {path}: cannot write the file ({why}); {kept}") from None
+
+
+def check_jobs(n_jobs: int, flag: str = "--jobs") -> int:
+    """``--jobs``: a positive integer or -1 (all cores); more than the cores gets a warning."""
+    if isinstance(n_jobs, bool) or not isinstance(n_jobs, int) or n_jobs == 0 or n_jobs < -1:
+        raise ValueError(f"{flag} must be a positive integer or -1, got {n_jobs}")
+    cores = os.cpu_count() or 1
+    if n_jobs > cores:
+        warnings.warn(f"{flag} {n_jobs} is more than the {cores} core(s) of this machine; the "
+                      f"runs will share them and take longer each (-1 uses every core)",
+                      UserWarning, stacklevel=2)
+    return n_jobs
 
 
 def check_output_dir(path, flag: str = "--out") -> Path:
@@ -153,7 +204,8 @@ def _users_for_run(args, params: Params):
     """
     if args.ue_file is None:
         drop = parse_drop(args.seed if args.seed is not None else args.drop)
-        return params, user_positions(params, drop=drop)
+        # the drop's users through the same check as a file's (a gain that underflows)
+        return params, check_users(params, user_positions(params, drop=drop))
     coords = load_ue_file(args.ue_file)
     n = int(coords.shape[0])
     if "K" in _parse_sets(args.set):
@@ -175,6 +227,7 @@ def _cmd_run(args) -> int:
         if n not in _schemes.SCHEMES:
             raise ValueError(f"unknown scheme {n!r}; choose one of "
                              f"{', '.join(_schemes.scheme_names())} or 'all'")
+    _schemes.default_mi_jobs()            # $THZUUR_MI_JOBS read (and refused) before any run
     results = []
     for n in names:
         res = _schemes.run_scheme(n, params, ue, progress=not args.no_progress)
@@ -183,8 +236,7 @@ def _cmd_run(args) -> int:
     if args.json_out:
         payload = results[0].to_json() if len(results) == 1 else {
             "schemes": {r.scheme: r.to_json() for r in results}}
-        with open(args.json_out, "w") as fh:
-            json.dump(payload, fh, indent=1)
+        write_result(args.json_out, payload, "--json")
         print(f"wrote {args.json_out}")
     return 0 if all(r.report.feasible for r in results) else 1
 
@@ -194,28 +246,46 @@ def _one_line_warning(message, category, filename, lineno, file=None, line=None)
     print(f"{PROG}: warning: {text}", file=sys.stderr if file is None else file)
 
 
+def _one_line(exc: BaseException) -> str:
+    return " ".join(str(exc).split())
+
+
 def main(argv=None) -> int:
-    parser = build_parser()
-    args = parser.parse_args(argv)
-    with warnings.catch_warnings():  # restores the filters and showwarning on exit
-        warnings.simplefilter("default")
-        warnings.showwarning = _one_line_warning  # accepted-input warnings: one line each
+    """Run one command; its exit status (0, 1 a result that fails, 2 bad input, 130 Ctrl-C).
+
+    SIGINT is recorded while the command runs (:func:`thzuur_lib.interrupt.recording_sigint`),
+    so an interrupt that a library swallowed still ends the command with 130.
+    """
+    command = None
+    with interrupt.recording_sigint():
         try:
-            if args.command == "params":
-                return _cmd_params(args)
-            if args.command == "reproduce":
-                return cmd_reproduce(args)
-            if args.command == "stress":
-                return cmd_stress(args)
-            return _cmd_run(args)
+            parser = build_parser()
+            args = parser.parse_args(argv)
+            command = args.command
+            with warnings.catch_warnings():  # restores the filters and showwarning on exit
+                warnings.simplefilter("default")
+                warnings.showwarning = _one_line_warning  # accepted-input warnings: one line each
+                if command == "params":
+                    rc = _cmd_params(args)
+                elif command == "reproduce":
+                    rc = cmd_reproduce(args)
+                elif command == "stress":
+                    rc = cmd_stress(args)
+                else:
+                    rc = _cmd_run(args)
+            interrupt.check()    # an interrupt that a library swallowed
+            return rc
         except ValueError as exc:  # includes NoCyclicPathError
-            msg = " ".join(str(exc).split())
-            print(f"{parser.prog}: error: {msg}", file=sys.stderr)
+            print(f"{PROG}: error: {_one_line(exc)}", file=sys.stderr)
+            return 2
+        except OSError as exc:     # a file the checks could not foresee: one line, its name
+            name = f"{exc.filename}: " if getattr(exc, "filename", None) else ""
+            print(f"{PROG}: error: {name}{exc.strerror or _one_line(exc)}", file=sys.stderr)
             return 2
         except KeyboardInterrupt:
             kept = ("; finished runs are kept in the cache, run it again to resume"
-                    if args.command == "reproduce" else "")
-            print(f"{parser.prog}: interrupted{kept}", file=sys.stderr)
+                    if command == "reproduce" else "")
+            print(f"{PROG}: interrupted{kept}", file=sys.stderr)
             return 130
 
 

@@ -1,14 +1,14 @@
 """The command line of the experiments: ``reproduce`` (Figs. 2 to 10) and ``stress``."""
 from __future__ import annotations
 
-import json
+import os
 
 from ..reproduce import stress as _stress
-from ..reproduce.cache import jsonable
+from ..reproduce.cache import default_cache_dir, jsonable
 from ..reproduce.experiments import C3_READINGS, MODES
 from ..reproduce.pipeline import check_figures, reproduce
 from ..reproduce.runner import BACKENDS
-from . import check_output_dir, check_output_file
+from . import check_jobs, check_output_dir, check_output_file, write_result
 
 __all__ = ["add_reproduce_parser", "cmd_reproduce", "add_stress_parser", "cmd_stress"]
 
@@ -40,17 +40,29 @@ def cmd_reproduce(args) -> int:
     """Run :func:`reproduce` from parsed arguments; print the headline numbers."""
     if args.scheduler is not None and args.backend != "dask":
         raise ValueError("--scheduler is only used with --backend dask")
-    if args.jobs == 0 or args.jobs < -1:
-        raise ValueError(f"--jobs must be a positive integer or -1, got {args.jobs}")
+    check_jobs(args.jobs, "--jobs")
     figures = None
-    if getattr(args, "figures", None):
+    if getattr(args, "figures", None) is not None:
         figures = check_figures(f.strip() for f in args.figures.split(",") if f.strip())
+        if not figures:
+            raise ValueError(f"--figures {args.figures!r} names no figure; give a comma-separated "
+                             "list such as fig2,fig7,montecarlo, or leave it out for all")
     check_output_dir(args.out, "--out")  # output folders first, before any run
-    if getattr(args, "cache", None):
-        check_output_dir(args.cache, "--cache")
-    s = reproduce(args.out, mode=args.mode, n_jobs=args.jobs, backend=args.backend,
-                  scheduler=args.scheduler, progress=not args.no_progress,
-                  cache_dir=getattr(args, "cache", None), figures=figures)
+    cache = getattr(args, "cache", None)
+    if cache:
+        check_output_dir(cache, "--cache")
+    else:                                 # $THZUUR_CACHE or the default folder
+        env = os.environ.get("THZUUR_CACHE", "").strip()
+        check_output_dir(default_cache_dir(), "THZUUR_CACHE" if env else "the run cache")
+    try:
+        s = reproduce(args.out, mode=args.mode, n_jobs=args.jobs, backend=args.backend,
+                      scheduler=args.scheduler, progress=not args.no_progress,
+                      cache_dir=cache, figures=figures)
+    except OSError as exc:   # a full disk while writing: the runs are in the cache already
+        name = exc.filename or "a file"
+        raise ValueError(f"cannot write {name} ({exc.strerror or exc}); every finished run is "
+                         f"kept in the run cache ({cache or default_cache_dir()}): free some "
+                         "space and run the same command again") from None
     print(f"mode {s['mode']}: {s['runs']['distinct']} runs "
           f"({s['runs']['cache_hits']} from the cache), {s['wall_s']:.1f} s")
     for sch, v in s["default_setup"].items():
@@ -90,6 +102,7 @@ def cmd_stress(args) -> int:
     """Run :func:`stress` from parsed arguments; print the table; 0 if nothing went wrong."""
     if args.json_out is not None:
         check_output_file(args.json_out, "--json")
+    check_jobs(args.jobs, "--jobs")
     schemes = [s.strip() for s in str(args.schemes).split(",") if s.strip()]
     only = None
     if args.only is not None:
@@ -101,8 +114,7 @@ def cmd_stress(args) -> int:
                  progress=not args.no_progress, only=only)
     print(_stress.format_summary(res))
     if args.json_out:
-        with open(args.json_out, "w") as fh:
-            json.dump(jsonable(res), fh, indent=1)
+        write_result(args.json_out, jsonable(res), "--json")
         print(f"wrote {args.json_out}")
     t = res["summary"]["total"]
     return 0 if t["infeasible"] == t["crashes"] == t["falls"] == 0 else 1

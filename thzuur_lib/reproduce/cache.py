@@ -14,8 +14,15 @@ run, and a change to the model, a bound, a block or an algorithm invalidates
 them all.  No list of files to skip is kept by hand.
 
 Each file is written atomically and carries a SHA-256 of its content; a
-damaged file is reported (:class:`CacheCorruptionWarning`), moved aside and
-recomputed.
+damaged file, or one without a checksum, is reported
+(:class:`CacheCorruptionWarning`), moved aside and recomputed, never used.
+The checksum protects against damage (a truncated or half-copied file, a
+flipped bit, an edit by mistake), not against an attacker: anyone who can
+write the cache folder can recompute it, or edit the code that checks it.
+A keyed checksum (HMAC) with the key in the same folder would stop no one
+who can write there; with the key elsewhere it would protect a cache shared
+with people who may write it but not read the key, which the file system's
+permissions already decide more simply.  The library does not use one.
 """
 from __future__ import annotations
 
@@ -34,7 +41,7 @@ from ..params import Params
 from .experiments import Job, check_job
 
 __all__ = ["core_modules", "source_hash", "default_cache_dir", "cache_key", "run_cached",
-           "lookup", "jsonable", "CacheCorruptionWarning"]
+           "lookup", "jsonable", "CacheCorruptionWarning", "write_atomic"]
 
 _PACKAGE = Path(__file__).resolve().parent.parent  # thzuur_lib/
 
@@ -163,6 +170,43 @@ def _digest(data: dict) -> str:
     return hashlib.sha256(text.encode()).hexdigest()
 
 
+def write_atomic(path, text: str, sync: bool = True) -> None:
+    """Write ``text`` to ``path`` atomically: a reader sees the old file or the new one.
+
+    A unique temporary file in the folder of the file ``path`` names (through
+    symbolic links), flushed to disk (``sync``), then ``os.replace``; the
+    temporary file is removed if anything fails or the process is interrupted.
+    A path that is not a regular file (``/dev/stdout``, a pipe) is written
+    directly.  The new file gets the old one's permissions, or the umask's.
+    """
+    target = Path(os.path.realpath(path))
+    if target.exists() and not target.is_file():
+        with open(target, "w") as fh:
+            fh.write(text)
+        return
+    if target.exists():
+        mode = target.stat().st_mode & 0o7777
+    else:
+        umask = os.umask(0)
+        os.umask(umask)
+        mode = 0o666 & ~umask
+    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
+    try:
+        with os.fdopen(fd, "w") as fh:
+            fh.write(text)
+            fh.flush()
+            if sync:
+                os.fsync(fh.fileno())
+        os.chmod(tmp, mode)
+        os.replace(tmp, target)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except OSError:
+            pass
+        raise
+
+
 def _write_entry(path: Path, data: dict) -> None:
     """Write one cache file atomically: a unique temporary file in the same
     folder, flushed to disk, then ``os.replace`` over ``path``.  A reader sees
@@ -189,12 +233,11 @@ def _write_entry(path: Path, data: dict) -> None:
 def _read_entry(path: Path, key: str) -> dict | None:
     """One cache file's run, or ``None`` if absent or damaged.
 
-    A damaged file (not JSON, not a run, another run's key, or a checksum
-    that does not match its content) is reported with a
+    A damaged file (not JSON, not a run, another run's key, no checksum, or
+    a checksum that does not match its content) is reported with a
     :class:`CacheCorruptionWarning`, moved aside to ``<name>.corrupt`` (so the
     report is made once and the evidence kept) and treated as absent, so the
-    run is recomputed.  Files written before checksums existed are accepted
-    when their key matches.
+    run is recomputed.
     """
     try:
         raw = path.read_bytes()
@@ -213,7 +256,9 @@ def _read_entry(path: Path, key: str) -> dict | None:
                 problem = "does not hold a run"
             elif data.get("cache_key") != key:
                 problem = f"holds key {data.get('cache_key')!r}, not {key!r}"
-            elif _CHECKSUM in data and data.pop(_CHECKSUM) != _digest(data):
+            elif _CHECKSUM not in data:
+                problem = "has no checksum"
+            elif data.pop(_CHECKSUM) != _digest(data):
                 problem = "fails its checksum"
             elif not {"scheme", "msee_mbit_per_joule", "feasible"} <= set(data):
                 problem = "lacks the fields of a run"

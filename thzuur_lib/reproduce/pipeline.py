@@ -7,11 +7,22 @@
 plotted data per figure (:func:`~thzuur_lib.reproduce.tables.figure_table`),
 ``montecarlo.csv`` (seeded user drops) and ``summary.json`` (the numbers the
 paper quotes beside ours, and the verdicts of :mod:`~thzuur_lib.reproduce.claims`).
+
+The output folder never holds a mix of old and new files that looks
+complete: everything is written into a hidden temporary folder inside it
+(``.reproduce-*``), which is removed if the call is interrupted or fails;
+only when every file is there are they moved into place (:func:`_publish`),
+the old ``summary.json`` removed first and the new one moved last.  So an
+interrupted ``reproduce`` leaves the previous run's files as they were, and
+a folder without ``summary.json`` is an incomplete one.
 """
 from __future__ import annotations
 
 import dataclasses
 import json
+import os
+import shutil
+import tempfile
 import time
 from pathlib import Path
 from typing import Sequence
@@ -75,6 +86,21 @@ def _failure_label(r: dict, base, dropped: bool = False) -> str:
     return " ".join([r["scheme"], f"drop={r.get('drop')}", *setting]) + f": {fails}"
 
 
+def _publish(work: Path, out: Path, files: list) -> None:
+    """Move ``files`` from ``work`` into ``out``: summary.json removed first, moved last.
+
+    Between the two, the folder has no summary.json, so it never looks like
+    a finished run while it holds some old and some new files.
+    """
+    files = [f for f in files if f != "summary.json"] + ["summary.json"]
+    try:
+        (out / "summary.json").unlink()
+    except FileNotFoundError:
+        pass
+    for f in files:
+        os.replace(work / f, out / f)
+
+
 def reproduce_jobs(mode: str | None = None, figures: Sequence[str] | None = None,
                    readings: Sequence[str] = C3_READINGS) -> list:
     """The distinct :class:`~thzuur_lib.reproduce.experiments.Job` list that
@@ -113,6 +139,19 @@ def reproduce(out_dir, mode: str | None = None, n_jobs: int = 1, backend: str = 
     jobs = list(dict.fromkeys(job for runs in wanted.values() for _, job in runs))
     res = run_many(jobs, n_jobs=n_jobs, backend=backend, scheduler=scheduler,
                    progress=progress, cache_dir=cache_dir)
+    work = Path(tempfile.mkdtemp(prefix=".reproduce-", dir=out))
+    try:
+        summary = _write_outputs(work, spec, names, with_mc, readings, wanted, jobs, res,
+                                 backend, n_jobs, scheduler, t0)
+        _publish(work, out, summary["files"])
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
+    return summary
+
+
+def _write_outputs(out: Path, spec, names, with_mc, readings, wanted, jobs, res, backend,
+                   n_jobs, scheduler, t0) -> dict:
+    """Draw the figures and write the CSVs and summary.json of :func:`reproduce` into ``out``."""
     by_job = dict(zip(jobs, res))
     by_reading = {c3: {} for c3 in readings}
     for (c3, n), runs in wanted.items():
