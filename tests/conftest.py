@@ -15,6 +15,12 @@ command, so that the README's test command passes on a fresh machine.
 ``THZUUR_REQUIRE_BROWSER=1`` (set by ``.ci/run``) turns the absence into a
 failure: CI never skips them.  ``THZUUR_CHROMIUM`` (or ``CHROMIUM``) points at
 another Chromium binary; the default is ``/usr/bin/chromium``.
+
+Tests marked ``integration`` (registered in ``pyproject.toml``: a Dask cluster,
+JupyterLab, Chromium, book builds, each chapter's notebook, worker processes,
+paper-size runs) are left out of a plain ``python -m pytest``, the fast
+default of the README; ``--integration`` runs them too (the README's second
+test line, and ``.ci/run``), and an explicit ``-m`` expression decides alone.
 """
 from __future__ import annotations
 
@@ -45,13 +51,33 @@ def browser_required() -> bool:
     return os.environ.get("THZUUR_REQUIRE_BROWSER", "").strip().lower() not in ("", "0", "false", "no")
 
 
+_LEFT_OUT: list = []
+
+
+def pytest_addoption(parser):
+    parser.addoption("--integration", action="store_true", default=False,
+                     help="also run the tests marked integration (slow; CI runs them)")
+
+
 def pytest_configure(config):
     config.addinivalue_line("markers", "browser: needs Debian's Chromium and Playwright "
                                        f"(`{INSTALL_HINT}`); skipped without them unless "
                                        "THZUUR_REQUIRE_BROWSER=1")
 
 
+def _leave_out_integration(config, items):
+    if config.getoption("--integration") or config.option.markexpr:
+        return
+    keep = [i for i in items if i.get_closest_marker("integration") is None]
+    gone = [i for i in items if i.get_closest_marker("integration") is not None]
+    if gone:
+        config.hook.pytest_deselected(items=gone)
+        items[:] = keep
+        _LEFT_OUT.extend(i.nodeid for i in gone)
+
+
 def pytest_collection_modifyitems(config, items):
+    _leave_out_integration(config, items)
     why = browser_missing()
     if why is None or browser_required():
         return  # run them (and fail loudly if the browser is missing but required)
@@ -63,6 +89,10 @@ def pytest_collection_modifyitems(config, items):
 
 
 def pytest_terminal_summary(terminalreporter, exitstatus, config):
+    if _LEFT_OUT:
+        terminalreporter.write_line(
+            f"left out {len(_LEFT_OUT)} integration test(s); `python -m pytest --integration` "
+            "runs everything (as CI does)", bold=True)
     if _SKIPPED:
         files = sorted({n.split("::")[0] for n in _SKIPPED})
         terminalreporter.write_line(

@@ -19,7 +19,8 @@ from setups import ROOT, load_tool
 
 bc = load_tool("browsercheck")
 
-pytestmark = pytest.mark.browser  # skipped without Chromium, see conftest.py
+pytestmark = [pytest.mark.browser,  # skipped without Chromium, see conftest.py
+              pytest.mark.integration]
 
 MATHJAX = Path(__file__).resolve().parents[1] / "book" / "_static" / "mathjax"
 WIDGETS = MATHJAX.parent / "widgets"  # RequireJS + @jupyter-widgets/html-manager, offline

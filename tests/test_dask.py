@@ -25,7 +25,8 @@ import pytest
 ROOT = Path(__file__).resolve().parent.parent
 DASK = shutil.which("dask", path=str(Path(sys.executable).parent)) or shutil.which("dask")
 
-pytestmark = pytest.mark.skipif(DASK is None, reason="the dask command line is not installed")
+pytestmark = [pytest.mark.skipif(DASK is None, reason="the dask command line is not installed"),
+              pytest.mark.integration]
 
 FIGS = ["--mode", "tiny", "--figures", "fig2", "--no-progress"]
 

@@ -20,8 +20,11 @@ import re
 import sys
 from pathlib import Path
 
+import pytest
 import yaml
 from setups import MYST_HEADER, ROOT, book_config, build_book, write_book
+
+pytestmark = pytest.mark.integration  # builds a tiny book with jupyter-book, several times
 
 PAGE = MYST_HEADER + """
 # Fresh

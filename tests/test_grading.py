@@ -20,6 +20,8 @@ from pathlib import Path
 
 import pytest
 
+pytestmark = pytest.mark.integration  # builds and grades notebooks with otter-grader
+
 pytest.importorskip("otter", reason="otter-grader is not installed (pip install -r requirements.txt)")
 pytest.importorskip("jupytext")
 

@@ -28,7 +28,7 @@ from setups import load_tool
 
 CHROMIUM_ARGS = load_tool("browsercheck").CHROMIUM_ARGS
 
-pytestmark = pytest.mark.browser
+pytestmark = [pytest.mark.browser, pytest.mark.integration]
 
 ROOT = Path(__file__).resolve().parents[1]
 LAB_SETTINGS = ROOT / "book" / "_jupyterlab"  # the README command's --LabApp.app_settings_dir

@@ -124,6 +124,7 @@ def test_multistart_reports_best_and_spread(small):
     assert sp["range"] > 0
 
 
+@pytest.mark.integration  # starts loky worker processes
 def test_parallel_runs_keep_the_order_of_the_tasks(small):
     p, ue = small
     starts = ms.standard_starts(p, radii=(15.0,), reverse=False)

@@ -86,6 +86,7 @@ def test_strip_solutions_handles_both_fences():
     assert "solution" not in out and "x = 1" not in out and "hidden" not in out
 
 
+@pytest.mark.integration  # each chapter's notebook in a kernel: 5 to 90 s each
 @pytest.mark.parametrize("chapter", [c for c in CHAPTERS if c not in NOT_EXECUTED])
 def test_download_runs_top_to_bottom(chapter):
     import nbclient
@@ -143,6 +144,7 @@ def tiny_book(tmp_path_factory):
     return build_book(write_book(tmp_path_factory.mktemp("tinybook"), {"tiny": TINY_PAGE}))
 
 
+@pytest.mark.integration  # builds a tiny book
 def test_tiny_book_offers_the_notebook_and_no_dead_links(tiny_book):
     html = (tiny_book / "tiny.html").read_text()
     assert 'href="_sources/tiny.ipynb"' in html and "btn-download-notebook-button" in html
@@ -161,6 +163,7 @@ def test_tiny_book_offers_the_notebook_and_no_dead_links(tiny_book):
 
 
 @pytest.mark.browser
+@pytest.mark.integration  # builds a tiny book, opens it in Chromium
 def test_tiny_book_widgets_render_offline(tiny_book, chromium):
     rep = load_tool("browsercheck").check_site(tiny_book, chromium=chromium, pages=["tiny.html"], timeout_s=20)
     assert rep.ok, rep.summary()

@@ -52,6 +52,7 @@ def test_order_is_reproduce_jobs_not_cached_cheapest_first(tmp_path):
     assert order[0] not in pf.prefetch_order("tiny", FIGS, cache_dir=tmp_path)
 
 
+@pytest.mark.integration  # starts the worker process
 def test_worker_pauses_between_runs_resumes_and_stops(tmp_path):
     jobs = R.reproduce_jobs("tiny", FIGS)
     p = pf.Prefetcher(mode="tiny", figures=FIGS, cache_dir=tmp_path, log_path=tmp_path / "log")
@@ -77,6 +78,7 @@ def test_worker_pauses_between_runs_resumes_and_stops(tmp_path):
     assert {r["key"] for r in report["ran"]} == cached
 
 
+@pytest.mark.integration  # starts the worker process
 def test_kill_ends_the_worker_and_leaves_the_cache_whole(tmp_path):
     jobs = R.reproduce_jobs("tiny", FIGS)
     p = pf.Prefetcher(mode="tiny", figures=FIGS, cache_dir=tmp_path)
@@ -92,6 +94,7 @@ def test_kill_ends_the_worker_and_leaves_the_cache_whole(tmp_path):
     assert p.state == "finished"
 
 
+@pytest.mark.integration  # starts the worker process
 def test_a_run_made_ahead_is_the_chapters_run(tmp_path):
     job = next(j for j in R.reproduce_jobs("tiny", FIGS) if j.scheme == "msee-ftrj")
     p = pf.Prefetcher(mode="tiny", figures=FIGS, cache_dir=tmp_path / "ahead")
@@ -161,6 +164,7 @@ Runs {glue:text}`n_runs`; events {glue:text}`events`.
 """
 
 
+@pytest.mark.integration  # builds a tiny book with the worker
 def test_book_build_runs_ahead_and_the_page_reads_the_report(tmp_path, monkeypatch):
     """``a_start`` (3 s) lets the worker run, ``b_alone`` pauses it, ``c_results`` stops it."""
     book = tmp_path / "book"

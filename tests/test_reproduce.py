@@ -197,6 +197,7 @@ def test_default_mode_from_environment(monkeypatch):
 
 
 # ----------------------------------------------------------------- outputs
+@pytest.mark.integration  # every figure of the tiny mode
 def test_reproduce_tiny_writes_every_file(calls, tmp_path):
     out = tmp_path / "out"
     s = R.reproduce(out, mode="tiny", progress=False, cache_dir=tmp_path / "cache")
@@ -283,6 +284,7 @@ def test_bad_arguments_raise_value_error(calls, tmp_path):
 
 
 # ---------------------------------------------------------------- backends
+@pytest.mark.integration  # a Dask LocalCluster and loky worker processes
 def test_dask_local_cluster_matches_loky(tmp_path):
     """The real 'initial' scheme on three drops: loky processes and a dask cluster agree."""
     distributed = pytest.importorskip("distributed")

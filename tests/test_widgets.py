@@ -211,6 +211,7 @@ def test_panel_bar_follows_the_driver_and_tqdm_is_restored(monkeypatch, run_cach
     assert pan._bar.description == "failed"
 
 
+@pytest.mark.integration  # MSEE-Seq on the paper's setup through the panel
 def test_panel_runs_the_paper_setup_with_a_moving_bar(run_cache):
     """The default panel is the paper's setup (N = 100, K = 5); one MSEE-Seq run on it."""
     original = bcd.tqdm
