@@ -86,6 +86,7 @@ def test_stress_tiny_real_run():
     assert "msee-fpow" in text and "NoCyclicPathError" in text
 
 
+@pytest.mark.integration  # loky worker processes
 def test_stress_cli_json_and_jobs(tmp_path, capsys):
     out = tmp_path / "stress.json"
     rc = cli.main(["stress", "--draws", "3", "--seed", "5", "--schemes", "initial",
@@ -275,6 +276,25 @@ BAD_INPUTS = [
     "run --scheme initial --set K=0",
     "run --scheme initial --set pk_max=0.05",
     "run --scheme initial --set c3_mode=shared",
+    "run --scheme initial --set sigma2_dbm_hz=nan",
+    "run --scheme initial --set beta0_db=inf",
+    "run --scheme initial --set sigma2_dbm_hz=1e6",
+    "run --scheme initial --set Omega=1e300",
+    "run --scheme initial --set K=1e400",
+    "run --scheme initial --set K=100000000",
+    "run --scheme initial --set T=1e9",
+    "run --scheme initial --set dt=1e-9",
+    "run --scheme initial --set N=20",
+    "run --scheme initial --ue-file users",
+    "run --scheme initial --ue-file image.png",
+    "run --scheme initial --ue-file twice.json",
+    "run --scheme initial --ue-file strings.json",
+    "run --scheme initial --ue-file booleans.json",
+    "run --scheme initial --json broken-link.json",
+    "run --scheme initial --json /dev/full",
+    "THZUUR_MI_JOBS=abc run --scheme msee-mi",
+    "THZUUR_CACHE=notes.txt reproduce --mode tiny --out figs",
+    "reproduce --mode tiny --out figs --figures ,",
 ]
 
 
@@ -283,6 +303,28 @@ def _bad_input_files(folder: Path) -> None:
     _ue(folder, "three.json", [[25, 0], [0, 25], [-25, 0]])
     _ue(folder, "inner.json", [[5, 0], [0, 25], [-25, 0], [0, -25], [21, 0]])
     _ue(folder, "far.json", [[25, 0], [0, 25], [-25, 0], [0, -25], [1e6, 0]])
+    (folder / "users").mkdir()
+    (folder / "image.png").write_bytes(b"\x89PNG\r\n\x1a\n\x00\x00")
+    (folder / "twice.json").write_text('{"ue": [[25, 0], [0, 25]], "ue": [[-25, 0]]}')
+    (folder / "strings.json").write_text('{"ue": [["25", "0"], [0, 25], [-25, 0]]}')
+    (folder / "booleans.json").write_text('{"ue": [[25, 0], [true, 25], [-25, 0]]}')
+    (folder / "broken-link.json").symlink_to(Path("gone") / "out.json")
+
+
+def _normalised(msg: str) -> str:
+    """A message without what differs between two runs (the name of a temporary file)."""
+    import re
+    import tempfile
+    msg = re.sub(r"thzuur-results-\w+\.json", "thzuur-results-XXXX.json", msg)
+    return msg.replace(tempfile.gettempdir() + "/", "$TMPDIR/")
+
+
+def _saved_results(msg: str) -> None:
+    """Remove the file that a failed write saved the results to."""
+    import re
+    m = re.search(r"saved in (\S+thzuur-results-\w+\.json)", msg)
+    if m:
+        Path(m.group(1)).unlink(missing_ok=True)
 
 
 def bad_input_rows(folder: Path) -> list:
@@ -290,15 +332,32 @@ def bad_input_rows(folder: Path) -> list:
     import contextlib
     import io
     import os
+    import re
     _bad_input_files(folder)
     rows, here = [], os.getcwd()
     os.chdir(folder)
     try:
         for cmd in BAD_INPUTS:
+            words = cmd.split()          # "THZUUR_CACHE=notes.txt reproduce ...": the shell's
+            env = {}                     # way to set a variable for one command
+            while words and re.match(r"[A-Z_]+=", words[0]):
+                k, v = words.pop(0).split("=", 1)
+                env[k] = v
+            args = words
+            saved = {k: os.environ.get(k) for k in env}
+            os.environ.update(env)
             err, out = io.StringIO(), io.StringIO()
-            with contextlib.redirect_stderr(err), contextlib.redirect_stdout(out):
-                rc = cli.main(cmd.split())
-            lines = err.getvalue().strip().splitlines()
+            try:
+                with contextlib.redirect_stderr(err), contextlib.redirect_stdout(out):
+                    rc = cli.main(args)
+            finally:
+                for k, v in saved.items():
+                    if v is None:
+                        os.environ.pop(k, None)
+                    else:
+                        os.environ[k] = v
+            _saved_results(err.getvalue())
+            lines = [_normalised(ln) for ln in err.getvalue().strip().splitlines()]
             if rc == 0:  # accepted: the warning (if any) and the K it ran with
                 k = _k_of(out.getvalue())
                 msg = (lines[0] + "; " if lines else "") + f"runs with K = {k}"
@@ -324,15 +383,22 @@ def bad_input_table(folder: Path) -> str:
     return "\n".join(out)
 
 
+def _this_machine(text: str) -> str:
+    """``text`` without the numbers of the memory cap, which are this machine's own."""
+    import re
+    text = re.sub(r"this machine's [\d.]+ GiB", "this machine's M GiB", text)
+    return re.sub(r"at most (N|K) = \d+", r"at most \1 = n", text)
+
+
 def test_bad_input_table_matches_the_readme(tmp_path, monkeypatch):
-    readme = (ROOT / "README.md").read_text()
+    readme = _this_machine((ROOT / "README.md").read_text())
     table = bad_input_table(tmp_path)
     accepted = {"run --scheme initial --ue-file three.json", "run --scheme initial --ue-file inner.json"}
     for line, cmd in zip(table.splitlines()[2:], BAD_INPUTS):
         rc = 0 if cmd in accepted else 2
         assert line.startswith(f"| `{cmd}` | {rc} | "), line
     for line in table.splitlines()[2:]:
-        assert line in readme, f"README's bad-input table is out of date: {line}"
+        assert _this_machine(line) in readme, f"README's bad-input table is out of date: {line}"
 
 
 if __name__ == "__main__":  # print the README's table
