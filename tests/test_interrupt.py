@@ -190,6 +190,7 @@ def test_thread_pool_returns_results_in_order_and_raises_a_task_error():
         assert pool.map(lambda a, b: a * b, [(i, 2) for i in range(5)]) == [0, 2, 4, 6, 8]
         with pytest.raises(ZeroDivisionError):
             pool.map(lambda a: 1 / a, [(1,), (0,)])
+        assert pool.map(lambda a: -a, [(1,), (2,)]) == [-1, -2]     # still usable
     assert not _pool_threads()
 
 

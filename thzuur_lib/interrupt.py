@@ -160,13 +160,14 @@ class ThreadPool:
     """A pool of ``n_jobs`` non-daemon threads that an interrupt shuts down cleanly.
 
     Use it as a context manager; :meth:`map` runs ``fn(*args)`` for each
-    tuple of ``arg_tuples`` and returns the results in order (the first
-    exception is raised).  A ``KeyboardInterrupt`` in the calling thread
-    (Ctrl-C) or in a task sets the pool's stop event: tasks not started are
-    dropped, running ones raise ``KeyboardInterrupt`` at their next
-    :func:`check` (the next solver call), and :meth:`map` waits for every
-    thread to return before it re-raises, so no thread is left inside a
-    solver when the interpreter exits.  ``n_jobs=-1`` means one thread per
+    tuple of ``arg_tuples`` and returns the results in order (a task's
+    exception is raised once every task has returned).  A
+    ``KeyboardInterrupt`` in the calling thread (Ctrl-C) or in a task sets
+    the pool's stop event: tasks not started are dropped, running ones raise
+    ``KeyboardInterrupt`` at their next :func:`check` (the next solver
+    call), and :meth:`map` waits for every thread to return before it
+    re-raises, so no thread is left inside a solver when the interpreter
+    exits.  ``n_jobs=-1`` means one thread per
     core (joblib's convention: ``n_jobs < 0`` leaves ``-1 - n_jobs`` cores).
     """
 
@@ -192,7 +193,10 @@ class ThreadPool:
                    for a in arg_tuples]
         try:
             return [f.result() for f in futures]
-        except BaseException:
+        except Exception:         # a task failed: let the others finish, then raise its error
+            self._wait(futures)
+            raise
+        except BaseException:     # Ctrl-C: drop what has not started, stop what runs
             self._stop.set()
             for f in futures:
                 f.cancel()
