@@ -8,10 +8,11 @@ does:
   its SWIG extension is cleared by that extension, and SCS installs its own
   SIGINT handler while it solves and reports the status ``"interrupted"``
   instead of raising.  :func:`recording_sigint` (entered by the command line)
-  installs a handler that *records* the signal before it raises, so
-  :func:`check` can raise it again after the call that lost it;
-  :func:`thzuur_lib.solver.solve_problem` checks after every attempt and
-  raises on SCS's status.
+  installs a handler that *records* the signal before it raises (inside an
+  import it only records, see :func:`_importing`), so :func:`check` can
+  raise it after the call that lost it;
+  :func:`thzuur_lib.solver.solve_problem` checks before and after every
+  attempt and raises on SCS's status.
 * **Worker threads inside a solver.**  MSEE-MI solves the blocks of a round
   in threads (:func:`thzuur_lib.bcd.run_max_improvement`).  Daemon threads
   (joblib's threading backend) still inside Clarabel when the interpreter
@@ -35,7 +36,9 @@ import os
 import signal
 import sys
 import threading
-from concurrent.futures import ThreadPoolExecutor, wait
+
+# concurrent.futures (and the logging it imports) only when a pool starts: this module is
+# the first the package imports, and exit_on_sigint_while_starting must follow at once
 
 __all__ = ["INTERRUPTED", "check", "record", "recording_sigint", "ThreadPool",
            "exit_on_sigint_while_starting", "started_as_command"]
@@ -74,6 +77,23 @@ def _in_main_thread() -> bool:
     return threading.current_thread() is threading.main_thread()
 
 
+def _importing(frame) -> bool:
+    """Whether ``frame`` runs inside an import.
+
+    A ``KeyboardInterrupt`` raised there may be cleared by an extension
+    module's initialisation (cvxpy's SWIG modules do); worse, when it passes
+    through code that the extension runs with ``PyRun_*``, Python notes an
+    unhandled interrupt and ends the process by SIGINT (status -2, not 130)
+    even after the command line has caught it.  So an interrupt that lands
+    in an import is only recorded; :func:`check` raises it after the import.
+    """
+    while frame is not None:
+        if frame.f_code.co_filename.startswith("<frozen importlib"):
+            return True
+        frame = frame.f_back
+    return False
+
+
 @contextlib.contextmanager
 def recording_sigint():
     """Inside the block, SIGINT is recorded in :data:`INTERRUPTED`, then raised.
@@ -90,6 +110,8 @@ def recording_sigint():
 
     def handler(signum, frame):
         INTERRUPTED.set()
+        if _importing(frame):
+            return          # raised by the next check(), outside the import (see _importing)
         raise KeyboardInterrupt
 
     old_hook = sys.unraisablehook
@@ -179,6 +201,7 @@ class ThreadPool:
         self._executor = None
 
     def __enter__(self) -> "ThreadPool":
+        from concurrent.futures import ThreadPoolExecutor
         self._executor = ThreadPoolExecutor(max_workers=self.n_jobs,
                                             thread_name_prefix="thzuur-pool")
         return self
@@ -206,6 +229,7 @@ class ThreadPool:
     @staticmethod
     def _wait(futures) -> None:
         """Wait for every running task, through further Ctrl-C presses."""
+        from concurrent.futures import wait
         while True:
             try:
                 wait(futures)

@@ -27,6 +27,7 @@ import time
 from pathlib import Path
 from typing import Sequence
 
+from .. import interrupt
 from .cache import jsonable, source_hash
 from .claims import evaluate_claims
 from .experiments import C3_READINGS, C3_SUM_FIGURES, FIGURES, figure_runs, get_mode
@@ -143,6 +144,7 @@ def reproduce(out_dir, mode: str | None = None, n_jobs: int = 1, backend: str = 
     try:
         summary = _write_outputs(work, spec, names, with_mc, readings, wanted, jobs, res,
                                  backend, n_jobs, scheduler, t0)
+        interrupt.check()         # a Ctrl-C recorded while drawing: publish nothing
         _publish(work, out, summary["files"])
     finally:
         shutil.rmtree(work, ignore_errors=True)
