@@ -19,8 +19,11 @@ another Chromium binary; the default is ``/usr/bin/chromium``.
 Tests marked ``integration`` (registered in ``pyproject.toml``: a Dask cluster,
 JupyterLab, Chromium, book builds, each chapter's notebook, worker processes,
 paper-size runs) are left out of a plain ``python -m pytest``, the fast
-default of the README; ``--integration`` runs them too (the README's second
-test line, and ``.ci/run``), and an explicit ``-m`` expression decides alone.
+default of the README (the files of :data:`INTEGRATION_FILES`, all of whose
+tests are marked, are not even imported); ``--integration`` runs them too (the
+README's second test line, and ``.ci/run``), an explicit ``-m`` expression
+decides alone, and a test file or folder named on the command line runs
+everything it holds.
 """
 from __future__ import annotations
 
@@ -65,8 +68,28 @@ def pytest_configure(config):
                                        "THZUUR_REQUIRE_BROWSER=1")
 
 
+#: Test files whose every test is marked integration: the fast default does not even
+#: import them (otter-grader's import alone takes seconds).
+INTEGRATION_FILES = ("test_browser.py", "test_dask.py", "test_fresh_pages.py", "test_grading.py",
+                     "test_jupyterlab.py")
+_IGNORED: list = []
+
+
+def _fast(config) -> bool:
+    """The fast default: no --integration, no -m expression, no test file or folder named."""
+    return not (config.getoption("--integration") or config.option.markexpr
+                or config.args_source == pytest.Config.ArgsSource.ARGS)
+
+
+def pytest_ignore_collect(collection_path, config):
+    if _fast(config) and collection_path.name in INTEGRATION_FILES:
+        _IGNORED.append(collection_path.name)
+        return True
+    return None
+
+
 def _leave_out_integration(config, items):
-    if config.getoption("--integration") or config.option.markexpr:
+    if not _fast(config):
         return
     keep = [i for i in items if i.get_closest_marker("integration") is None]
     gone = [i for i in items if i.get_closest_marker("integration") is not None]
@@ -89,10 +112,11 @@ def pytest_collection_modifyitems(config, items):
 
 
 def pytest_terminal_summary(terminalreporter, exitstatus, config):
-    if _LEFT_OUT:
+    if _LEFT_OUT or _IGNORED:
+        files = f" and the files {', '.join(sorted(set(_IGNORED)))}" if _IGNORED else ""
         terminalreporter.write_line(
-            f"left out {len(_LEFT_OUT)} integration test(s); `python -m pytest --integration` "
-            "runs everything (as CI does)", bold=True)
+            f"left out {len(_LEFT_OUT)} integration test(s){files}; `python -m pytest "
+            "--integration` runs everything (as CI does)", bold=True)
     if _SKIPPED:
         files = sorted({n.split("::")[0] for n in _SKIPPED})
         terminalreporter.write_line(

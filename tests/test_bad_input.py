@@ -78,10 +78,12 @@ def start_s():
     return min(_timed(["params"])[1] for _ in range(2))
 
 
-@pytest.mark.parametrize("setting", ["sigma2_dbm_hz=nan", "beta0_db=nan", "K=1e400",
-                                     "T=1e9", "dt=1e-9", "Omega=1e300", "sigma2_dbm_hz=1e6"])
+@pytest.mark.parametrize("setting", ["sigma2_dbm_hz=nan", "K=1e400", "T=1e9", "Omega=1e300"])
 def test_bad_values_exit_2_fast_from_the_shell(setting, start_s):
-    """The issue's cases, as a user types them: under a second beyond the interpreter's start."""
+    """Some of the issue's cases as a user types them: under a second beyond the start.
+
+    (The test above tries every parameter in this process.)
+    """
     proc, wall = _timed(["run", "--scheme", "msee-mi", "--set", setting])
     assert proc.returncode == 2, (setting, proc.returncode, proc.stderr[-2000:])
     assert proc.stderr.count("\n") == 1 and proc.stdout == ""

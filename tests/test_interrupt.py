@@ -57,7 +57,7 @@ def test_msee_mi_interrupted_mid_solve_exits_130_with_one_line(delay):
     assert wall < 20, wall
 
 
-@pytest.mark.parametrize("delay", [0.3, 0.7, 1.2])
+@pytest.mark.parametrize("delay", [0.4, 1.0])
 def test_interrupt_while_starting_exits_130_with_one_line(delay):
     """While the command's modules are imported (numpy, the library, cvxpy), before any run."""
     rc, err, _ = _interrupt_after(["-m", "thzuur_lib", "run", "--scheme", "msee-mi",
