@@ -342,6 +342,23 @@ def test_an_interrupted_reproduce_leaves_no_mix_that_looks_complete(when, stubbe
     assert json.loads((out / "summary.json").read_text())["mode"] == "reduced"
 
 
+def test_a_full_disk_while_reproduce_writes_is_one_line_and_keeps_the_runs(stubbed, tmp_path,
+                                                                          monkeypatch, capsys):
+    from thzuur_lib import cli
+    from thzuur_lib.reproduce import pipeline
+
+    def full(*a, **k):
+        raise OSError(28, "No space left on device", str(tmp_path / "out" / "montecarlo.csv"))
+    monkeypatch.setattr(pipeline, "montecarlo_table", full)
+    rc = cli.main(["reproduce", *ARGS[1:], "--out", str(tmp_path / "out"),
+                   "--cache", str(tmp_path / "cache")])
+    err = capsys.readouterr().err
+    assert rc == 2 and err.count("\n") == 1, err
+    assert "No space left on device" in err and "every finished run is kept in the run cache" in err
+    assert len(_entries(tmp_path / "cache")) == N_RUNS
+    assert not (tmp_path / "out" / "summary.json").exists()
+
+
 if __name__ == "__main__":  # the stub entry point used by the subprocess tests
     install_stubs()
     if os.environ.get("THZUUR_STUB_DIE_AT"):
