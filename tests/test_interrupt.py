@@ -103,9 +103,17 @@ SCS_RUN = textwrap.dedent("""
     prob = cp.Problem(cp.Minimize(cp.norm(A @ x - b, 1) + cp.norm(x, 2)), [x >= -1, x <= 1])
     real = scs.solve
 
-    def solve(*a, **k):   # SIGINT once SCS iterates (its setup takes milliseconds here)
-        threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
-        r = real(*a, **k)
+    def solve(*a, **k):   # SIGINT every 0.2 s until SCS returns: one lands while it iterates
+        done = threading.Event()
+
+        def ctrl_c():
+            while not done.wait(0.2):
+                os.kill(os.getpid(), signal.SIGINT)
+        threading.Thread(target=ctrl_c, daemon=True).start()
+        try:
+            r = real(*a, **k)
+        finally:
+            done.set()
         print("scs:", r["info"]["status"], flush=True)
         return r
 
