@@ -14,6 +14,7 @@ import sys
 import textwrap
 import threading
 import time
+from pathlib import Path
 
 import cvxpy as cp
 import numpy as np
@@ -31,9 +32,22 @@ def _start(args, env=None, **kw):
                             preexec_fn=default_sigint, **kw)
 
 
-def _interrupt_after(args, delay, env=None):
+def _cpu_s(pid: int) -> float:
+    """CPU time (user + system) of process ``pid`` so far, s (Linux's /proc)."""
+    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+def _interrupt_after(args, delay, env=None, cpu=False):
+    """Start, wait ``delay`` seconds (of the child's CPU time with ``cpu``: as far into
+    the run whatever the machine's load), send SIGINT; ``(status, stderr, s to exit)``."""
     p = _start(args, env=env)
-    time.sleep(delay)
+    if cpu:
+        t0 = time.perf_counter()
+        while p.poll() is None and _cpu_s(p.pid) < delay and time.perf_counter() - t0 < 120:
+            time.sleep(0.02)
+    else:
+        time.sleep(delay)
     assert p.poll() is None, ("finished before the interrupt", p.communicate())
     p.send_signal(signal.SIGINT)
     t0 = time.perf_counter()
@@ -43,15 +57,19 @@ def _interrupt_after(args, delay, env=None):
 
 # ------------------------------------------------------------ real runs
 @pytest.mark.integration  # a paper-size MSEE-MI run, twice
-@pytest.mark.parametrize("delay", [4.0, 6.0])
-def test_msee_mi_interrupted_mid_solve_exits_130_with_one_line(delay):
+@pytest.mark.skipif(not Path("/proc/self/stat").exists(), reason="reads the CPU time in /proc")
+@pytest.mark.parametrize("cpu_s", [5.0, 8.0])
+def test_msee_mi_interrupted_mid_solve_exits_130_with_one_line(cpu_s):
     """MSEE-MI's blocks run in two threads, most of the time inside Clarabel.
 
     With joblib's daemon threads an interrupt here aborted the interpreter
-    (``FATAL: exception not rethrown``, exit 134) in 15 of 16 trials.
+    (``FATAL: exception not rethrown``, exit 134) in 15 of 16 trials.  The
+    interrupt comes after ``cpu_s`` seconds of the run's CPU time, inside its
+    rounds (the imports and the start take about 2 s of it).
     """
     rc, err, wall = _interrupt_after(["-m", "thzuur_lib", "run", "--scheme", "msee-mi",
-                                      "--no-progress"], delay, env={"THZUUR_MI_JOBS": "2"})
+                                      "--no-progress"], cpu_s, env={"THZUUR_MI_JOBS": "2"},
+                                     cpu=True)
     assert rc == 130, err
     assert err.splitlines() == ONE_LINE, err
     assert wall < 20, wall
