@@ -66,8 +66,6 @@ def pytest_configure(config):
     config.addinivalue_line("markers", "browser: needs Debian's Chromium and Playwright "
                                        f"(`{INSTALL_HINT}`); skipped without them unless "
                                        "THZUUR_REQUIRE_BROWSER=1")
-    config.addinivalue_line("markers", "integration: a slow test that runs the real solvers "
-                                       "on full-size setups")
 
 
 #: Test files whose every test is marked integration: the fast default does not even
