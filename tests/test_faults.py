@@ -280,6 +280,25 @@ def test_an_entry_without_a_checksum_is_never_used(stubbed, tmp_path):
     assert b["msee_mbit_per_joule"] == a["msee_mbit_per_joule"]
 
 
+@pytest.mark.parametrize("field, factor", [("msee_mbit_per_joule", 2.0), ("afpc_w", 0.5),
+                                           ("masr_bps_per_hz", 1.5), ("feasible", None)])
+def test_an_entry_edited_with_its_checksum_recomputed_is_not_believed(field, factor, stubbed,
+                                                                       tmp_path):
+    """The figures a reader uses are evaluated again from the entry's own design."""
+    p = TINY
+    a = R.run_cached("msee-mi", p, cache_dir=tmp_path)
+    path = tmp_path / "msee-mi" / f"{a['cache_key']}.json"
+    d = json.loads(path.read_text())
+    d.pop(RC._CHECKSUM)
+    d[field] = (not d[field]) if factor is None else d[field] * factor
+    d[RC._CHECKSUM] = RC._digest(d)                 # as an editor who knows the rule would
+    path.write_text(json.dumps(d))
+    with pytest.warns(R.CacheCorruptionWarning, match=f"says {field} = .*but its design gives"):
+        b = R.run_cached("msee-mi", p, cache_dir=tmp_path)
+    assert b["cache_hit"] is False and len(stubbed) == 2
+    assert b[field] == a[field]
+
+
 def test_damaged_file_is_reported_once_by_run_many_and_the_cli(stubbed, tmp_path, capsys):
     jobs = R.all_jobs("tiny", ["fig4"])
     R.run_many(jobs, progress=False, cache_dir=tmp_path)

@@ -14,8 +14,10 @@ run, and a change to the model, a bound, a block or an algorithm invalidates
 them all.  No list of files to skip is kept by hand.
 
 Each file is written atomically and carries a SHA-256 of its content; a
-damaged file, or one without a checksum, is reported
-(:class:`CacheCorruptionWarning`), moved aside and recomputed, never used.
+damaged file, one without a checksum, or one whose figures (MSEE, MASR,
+AFPC, feasibility) its own design does not give when evaluated again, is
+reported (:class:`CacheCorruptionWarning`), moved aside and recomputed,
+never used.
 The checksum protects against damage (a truncated or half-copied file, a
 flipped bit, an edit by mistake), not against an attacker: anyone who can
 write the cache folder can recompute it, or edit the code that checks it.
@@ -263,7 +265,9 @@ def _read_entry(path: Path, key: str) -> dict | None:
             elif not {"scheme", "msee_mbit_per_joule", "feasible"} <= set(data):
                 problem = "lacks the fields of a run"
             else:
-                return data
+                problem = _figures_mismatch(data)
+                if problem is None:
+                    return data
     aside = path.with_name(path.name + ".corrupt")
     try:
         os.replace(path, aside)
@@ -272,6 +276,36 @@ def _read_entry(path: Path, key: str) -> dict | None:
         where = ""
     warnings.warn(f"cache file {path} {problem}{where}; recomputing that run",
                   CacheCorruptionWarning, stacklevel=3)
+    return None
+
+
+#: The stored figures that :func:`_figures_mismatch` evaluates again from the stored design.
+_CHECKED_FIGURES = ("msee_mbit_per_joule", "masr_bps_per_hz", "afpc_w")
+
+
+def _figures_mismatch(data: dict) -> str | None:
+    """Why a run's stored figures disagree with its own design, or ``None``.
+
+    The checksum shows that a file is whole, not that it is right: an entry
+    edited with its checksum recomputed would pass it.  So the figures a
+    reader of the cache uses (MSEE, MASR, AFPC and the C1 to C14 verdict) are
+    evaluated again from the stored design, parameters and users with the
+    exact formulas, and must agree (relative 1e-9).  What the design alone
+    cannot show (the iteration history, the records) is not checked.
+    """
+    from ..schemes import RunResult
+    try:
+        res = RunResult.from_json(data)
+    except Exception as exc:  # an unreadable design is damage too
+        return f"holds a design that cannot be evaluated ({type(exc).__name__}: {exc})"
+    fresh = {**res.metrics.to_dict(), "feasible": bool(res.report.feasible)}
+    for name in _CHECKED_FIGURES:
+        stored, now = data.get(name), fresh[name]
+        if not isinstance(stored, (int, float)) or not np.isclose(stored, now, rtol=1e-9,
+                                                                 atol=0.0, equal_nan=True):
+            return f"says {name} = {stored!r}, but its design gives {now!r}"
+    if bool(data["feasible"]) != fresh["feasible"]:
+        return f"says feasible = {data['feasible']!r}, but its design gives {fresh['feasible']!r}"
     return None
 
 
