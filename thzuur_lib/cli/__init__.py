@@ -120,6 +120,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     add_reproduce_parser(sub)
     add_stress_parser(sub)
+    add_bound_parser(sub)
     return p
 
 
@@ -207,6 +208,8 @@ def main(argv=None) -> int:
                 return cmd_reproduce(args)
             if args.command == "stress":
                 return cmd_stress(args)
+            if args.command == "bound":
+                return cmd_bound(args)
             return _cmd_run(args)
         except ValueError as exc:  # includes NoCyclicPathError
             msg = " ".join(str(exc).split())
@@ -221,3 +224,4 @@ def main(argv=None) -> int:
 
 from .experiments import (add_reproduce_parser, add_stress_parser, cmd_reproduce,  # noqa: E402
                           cmd_stress)
+from .bound import add_bound_parser, cmd_bound  # noqa: E402
