@@ -23,6 +23,7 @@ parts:
       - file: book/complexity
       - file: book/results
       - file: book/results_local_optima
+      - file: book/how_far_from_optimal
   - caption: Explore and practise
     chapters:
       - file: book/explore

@@ -23,10 +23,10 @@ from .prices import Cut, Prices, search_prices
 from .report import BoundReport, certified_bounds, fixed_path_bound
 from .result import Bound
 from .slot import slot_value
-from .small import SmallResult, global_optimum, hover_design
+from .small import SmallResult, global_optimum, hover_design, small_instance, solve_small_instance
 from .static import budget_bound, crude_bound, share_bound
 
 __all__ = ["Bound", "BoundReport", "certified_bounds", "fixed_path_bound", "crude_bound",
            "share_bound", "budget_bound", "certified_least_power", "flight_power_floor",
            "Prices", "Cut", "search_prices", "slot_value", "SmallResult", "global_optimum",
-           "hover_design"]
+           "hover_design", "small_instance", "solve_small_instance"]

@@ -60,9 +60,11 @@ def _edge_min_sum(ax, ay, bx, by, p1, p2):
     # intersection of the line with the segment p1 -> q, as a parameter t of the edge
     ex, ey = qx - p1[0], qy - p1[1]
     den = dx * ey - dy * ex
-    t = np.where(np.abs(den) > 1e-300,
-                 ((p1[0] - ax) * ey - (p1[1] - ay) * ex) / np.where(den == 0, 1.0, den), 0.5)
-    t = np.clip(np.nan_to_num(t, nan=0.5), 0.0, 1.0)
+    ok = np.abs(den) > 1e-12 * (np.hypot(dx, dy) * np.hypot(ex, ey) + 1e-300)
+    num = (p1[0] - ax) * ey - (p1[1] - ay) * ex
+    # parallel only when p1, p2 and the edge are collinear: then p1's projection is a minimiser
+    t_p1 = ((p1[0] - ax) * dx + (p1[1] - ay) * dy) / L2
+    t = np.clip(np.where(ok, num / np.where(ok, den, 1.0), t_p1), 0.0, 1.0)
     x, y = ax + t * dx, ay + t * dy
     return np.hypot(x - p1[0], y - p1[1]) + np.hypot(x - p2[0], y - p2[1])
 

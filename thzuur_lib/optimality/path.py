@@ -44,8 +44,26 @@ def _shift(a: np.ndarray, di: int, dj: int, fill: float) -> np.ndarray:
     return out
 
 
+def _step(D: np.ndarray, offs, cost, lam: float, sign: int) -> np.ndarray:
+    """``max_o D[c - sign * o] - lam cost_o`` for every cell (one slot of the programme)."""
+    best = np.full(D.shape, -np.inf)
+    nx, ny = D.shape
+    for (di, dj), c in zip(offs, cost):
+        di, dj = sign * di, sign * dj
+        dst = best[max(di, 0):nx + min(di, 0), max(dj, 0):ny + min(dj, 0)]
+        src = D[max(-di, 0):nx + min(-di, 0), max(-dj, 0):ny + min(-dj, 0)]
+        np.maximum(dst, src - lam * c, out=dst)
+    return best
+
+
+def _slot_values(V: np.ndarray, grid: CellGrid, N: int) -> list:
+    """``V`` with the cells out of slot ``n``'s reach set to ``-inf``, for every slot."""
+    d = grid.start_distance()
+    return [np.where(d <= grid.slot_radius(n, N), V, -np.inf) for n in range(N)]
+
+
 def best_cell_path(V: np.ndarray, grid: CellGrid, N: int, lam: float = 0.0,
-                   moves=None) -> tuple[float, np.ndarray]:
+                   moves=None, through: bool = False):
     """The largest ``sum_n V(c_n) - lam sum_n cost(c_n, c_{n+1})`` over admissible sequences.
 
     Parameters
@@ -54,42 +72,55 @@ def best_cell_path(V: np.ndarray, grid: CellGrid, N: int, lam: float = 0.0,
         Cell values (``-inf`` outside the region).
     grid : CellGrid
     N : int
-        Slots; the sequence starts and ends at ``grid.start``.
+        Slots; the sequence starts and ends at ``grid.start``, and slot ``n``
+        stays within ``grid.slot_radius(n, N)`` of q_I.
     lam : float
         Price of the flight power (bps/Hz per W); 0 ignores the moves' cost.
     moves : (offsets, costs), optional
         :meth:`CellGrid.moves` (computed when not given).
+    through : bool
+        Also return, for every cell, the best value of a sequence through it.
 
     Returns
     -------
     value : float
     path : (N, 2) int array
         The cells of a best sequence.
+    through : (nx, ny) array, only with ``through=True``
     """
     offs, cost = grid.moves() if moves is None else moves
-    d_start = grid.start_distance()
-    D = np.full(V.shape, -np.inf)
-    D[grid.start] = V[grid.start]
-    back = np.zeros((N,) + V.shape, dtype=np.int16)
+    Vn = _slot_values(V, grid, N)
+    F = [None] * N
+    F[0] = np.full(V.shape, -np.inf)
+    F[0][grid.start] = V[grid.start]
     for n in range(1, N):
-        Vn = np.where(d_start <= grid.slot_radius(n, N), V, -np.inf)
-        best = np.full(V.shape, -np.inf)
-        arg = back[n]
-        for o, ((di, dj), c) in enumerate(zip(offs, cost)):
-            cand = _shift(D, di, dj, -np.inf) - lam * c
-            better = cand > best
-            best[better] = cand[better]
-            arg[better] = o
-        D = best + Vn
-    value = float(D[grid.start])
+        F[n] = _step(F[n - 1], offs, cost, lam, +1) + Vn[n]
+    value = float(F[N - 1][grid.start])
     path = np.empty((N, 2), dtype=int)
     cur = np.array(grid.start)
-    for n in range(N - 1, 0, -1):
-        path[n] = cur
-        di, dj = offs[back[n][tuple(cur)]]
-        cur = cur - (di, dj)
-    path[0] = cur
-    return value, path
+    path[N - 1] = cur
+    for n in range(N - 1, 0, -1):   # a predecessor that reaches F[n] at cur
+        target = F[n][tuple(cur)] - Vn[n][tuple(cur)]
+        for (di, dj), c in zip(offs, cost):
+            prev = cur - (di, dj)
+            if 0 <= prev[0] < V.shape[0] and 0 <= prev[1] < V.shape[1] and \
+                    F[n - 1][tuple(prev)] - lam * c >= target - 1e-12 * (1 + abs(target)):
+                cur = prev
+                break
+        path[n - 1] = cur
+    if not through:
+        return value, path
+    Bk = np.full(V.shape, -np.inf)
+    Bk[grid.start] = V[grid.start]
+    def through_slot(n):
+        ok = np.isfinite(Vn[n]) & np.isfinite(F[n]) & np.isfinite(Bk)
+        with np.errstate(invalid="ignore"):
+            return np.where(ok, F[n] + Bk - Vn[n], -np.inf)
+    best = through_slot(N - 1)
+    for n in range(N - 2, -1, -1):
+        Bk = _step(Bk, offs, cost, lam, -1) + Vn[n]
+        best = np.maximum(best, through_slot(n))
+    return value, path, best
 
 
 def _mbit(x: float, params: Params) -> float:
@@ -97,24 +128,30 @@ def _mbit(x: float, params: Params) -> float:
 
 
 def reach_bound(params: Params, values: CellValues, max_rounds: int = 50) -> Bound:
-    """Each slot at its best reachable cell: ``(1/N) sum_n max_{c in reach(n)} V(c) + budgets``."""
+    """Each slot at its best reachable cell: ``(1/N) sum_n max_{c in reach(n)} V(c) + budgets``.
+
+    Cells are refined (in batches) until, for every reach radius, the best
+    cell carries its own bound and no coarser cell could beat it.
+    """
     g = values.grid
     d = g.start_distance()
     radii = np.array([g.slot_radius(n) for n in range(params.N)])
     for _ in range(max_rounds):
         V = values.value()
-        tops, where = [], []
+        exact = values.level == 0
+        todo = np.zeros(V.shape, dtype=bool)
         for r in np.unique(radii):
-            Vr = np.where(d <= r, V, -np.inf)
-            idx = np.unravel_index(np.argmax(Vr), V.shape)
-            tops.append((r, Vr[idx]))
-            where.append(idx)
-        where = np.array(where)
-        todo = ~values.exact(where)
+            inside = d <= r
+            e = np.max(np.where(inside & exact, V, -np.inf))
+            if np.isfinite(e):
+                todo |= inside & ~exact & (V > e)
+            else:  # nothing refined here yet: start with the best-looking cell
+                todo[np.unravel_index(np.argmax(np.where(inside, V, -np.inf)), V.shape)] = True
         if not todo.any():
             break
-        values.refine(where[todo])
-    top = dict(tops)
+        values.refine(np.argwhere(todo))
+    V = values.value()
+    top = {r: float(np.max(np.where(d <= r, V, -np.inf))) for r in np.unique(radii)}
     rate = float(np.mean([top[r] for r in radii])) + values.prices.budget_value(params)
     p_min = certified_least_power(params)
     return Bound("reach", "each slot within its reach of q_I", _mbit(rate / p_min, params), rate,
@@ -122,7 +159,7 @@ def reach_bound(params: Params, values: CellValues, max_rounds: int = 50) -> Bou
 
 
 def path_bound(params: Params, values: CellValues, flight: bool = False, max_rounds: int = 200,
-               lam_rounds: int = 4) -> Bound:
+               lam_rounds: int = 4, margin: float = 0.005) -> Bound:
     """The dynamic programme over cell sequences (and, with ``flight``, their flight power).
 
     Without ``flight``: ``min_k ASR_k <= DP / N + budgets`` and
@@ -144,11 +181,13 @@ def path_bound(params: Params, values: CellValues, flight: bool = False, max_rou
 
     def solve(lam):
         for _ in range(max_rounds):
-            val, path = best_cell_path(values.value(), g, N, lam, moves)
-            todo = ~values.exact(path)
-            if not todo.any():
+            val, path, thru = best_cell_path(values.value(), g, N, lam, moves, through=True)
+            if values.exact(path).all():
                 return val, path
-            values.refine(path[todo])
+            # refine every coarse cell that a sequence within margin of the best passes
+            todo = (values.level > 0) & (thru >= val - margin * abs(val))
+            todo[tuple(path[~values.exact(path)].T)] = True
+            values.refine(np.argwhere(todo))
         raise RuntimeError("path_bound: refinement did not settle; raise max_rounds")
 
     val, path = solve(0.0)

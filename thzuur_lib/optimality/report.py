@@ -97,7 +97,7 @@ def certified_bounds(params: Params, ue, h: float = 0.5, levels: int = 4, path: 
     return BoundReport(out, wall_s=time.perf_counter() - t0)
 
 
-def fixed_path_bound(params: Params, ue, design: Design, iterations: int = 60) -> Bound:
+def fixed_path_bound(params: Params, ue, design: Design, iterations: int = 40) -> Bound:
     """Upper bound on the MSEE of any schedule and powers flown on ``design``'s trajectory.
 
     With the positions and velocities fixed, the flight power is known and
@@ -126,7 +126,7 @@ def fixed_path_bound(params: Params, ue, design: Design, iterations: int = 60) -
         return float(np.maximum(vals.max(axis=0), 0.0).mean() + pr.budget_value(params)), [cut]
 
     prices, _, _ = search_prices(evaluate, params, iterations=iterations)
-    up = np.max([slot_value(g[k], G, prices.w[k], prices.slot(k), params, tol=1e-4).upper
+    up = np.max([slot_value(g[k], G, prices.w[k], prices.slot(k), params, tol=1e-3).upper
                  for k in range(K)], axis=0)
     rate = float(np.maximum(up, 0.0).mean() + prices.budget_value(params))
     power = afpc(design, params)

@@ -225,8 +225,8 @@ def _taylor_bound(lo, hi, g, G, c0, nu, t):
 
 
 def slot_value(g, G, w, nu, params: Params, tol: float = 1e-4, max_iter: int = 200,
-               max_boxes: int = 400_000, init_split: int = 4,
-               warm_start: bool = True) -> SlotValues:
+               boxes_per_slot: int = 4000, init_split: int = 4,
+               warm_start: bool = True, chunk: int = 2048) -> SlotValues:
     """Certified bounds on the priced slot value ``F`` for ``M`` slots at once.
 
     Parameters
@@ -246,6 +246,12 @@ def slot_value(g, G, w, nu, params: Params, tol: float = 1e-4, max_iter: int = 2
     warm_start : bool
         Start from :func:`estimate_slot_value`'s powers as the incumbent
         (prunes more boxes early; the bound does not depend on it).
+    boxes_per_slot, max_iter : int
+        Work limits: when the live boxes exceed ``boxes_per_slot`` per slot or
+        the iterations run out, the surviving boxes' bounds are returned (still
+        valid, looser than ``tol``).
+    chunk : int
+        Slots solved together (memory).
 
     Returns
     -------
@@ -259,6 +265,14 @@ def slot_value(g, G, w, nu, params: Params, tol: float = 1e-4, max_iter: int = 2
     nu = np.broadcast_to(np.asarray(nu, dtype=float), (M, 3)).copy()
     if np.any(nu < 0) or np.any(w < 0) or np.any(g <= 0) or np.any(G <= 0):
         raise ValueError("slot_value needs w >= 0, prices nu >= 0 and gains g, G > 0")
+    if M > chunk:
+        parts = [slot_value(g[i:i + chunk], G[i:i + chunk], w[i:i + chunk], nu[i:i + chunk],
+                            params, tol, max_iter, boxes_per_slot, init_split, warm_start, chunk)
+                 for i in range(0, M, chunk)]
+        return SlotValues(np.concatenate([q.upper for q in parts]),
+                          np.concatenate([q.lower for q in parts]),
+                          np.concatenate([q.powers for q in parts]), sum(q.boxes for q in parts))
+    max_boxes = boxes_per_slot * M
     pmax = np.array([params.pk_max, params.pu_max, params.pb_max], dtype=float)
     c0 = w / (2 * LN2)
     best = np.zeros(M)              # serving nobody (or p = 0) gives 0

@@ -40,7 +40,8 @@ from .prices import Cut, Prices, search_prices
 from .slot import LN2, estimate_slot_value, log_ratio, log_ratio_grad
 from .static import gain_at
 
-__all__ = ["SmallResult", "global_optimum", "hover_design", "solve_powers", "schedules"]
+__all__ = ["SmallResult", "global_optimum", "hover_design", "solve_powers", "schedules",
+           "small_instance", "solve_small_instance"]
 
 
 @dataclass
@@ -428,3 +429,51 @@ def global_optimum(params: Params, ue, incumbents=(), gap: float = 0.005,
     upper = max(best, pruned, -heap[0][0] if heap else -np.inf)
     return SmallResult(best_d, best, upper, nodes, time.perf_counter() - t0,
                        upper <= best * (1 + gap), source, history)
+
+
+def small_instance(K: int, N: int, drop="paper", c3_mode: str = "per-user",
+                   dt: float = 1.0) -> tuple[Params, np.ndarray]:
+    """A small setting: Table 1 with ``K`` users, ``N`` slots of ``dt`` s, and its users.
+
+    ``drop="paper"`` takes the paper's UE1 (``K = 1``) or UE1 and UE5
+    (``K = 2``) of the five-user drop, as in the direct SCIP attempt of the
+    issue; an integer is the seed of :func:`thzuur_lib.geometry.random_drop`.
+    """
+    from ..geometry import paper_drop, random_drop
+    if K not in (1, 2):
+        raise ValueError(f"small instances have K = 1 or 2 users, got {K}")
+    p = Params().replace(K=K, T=float(N) * dt, dt=dt, c3_mode=c3_mode)
+    if drop == "paper":
+        ue = paper_drop(Params())[[0] if K == 1 else [0, 4]]
+    else:
+        ue = random_drop(p, int(drop))
+    return p, ue
+
+
+def solve_small_instance(params: Params, ue, gap: float = 0.01, time_limit: float = 600.0,
+                         schemes=("msee-seq", "msee-mi")) -> dict:
+    """BCD from the hovering start, then :func:`global_optimum` with BCD's designs as incumbents.
+
+    Returns a JSON-ready row: each scheme's exact MSEE, the optimum's lower and
+    upper value (Mbit/J), the gap, whether it closed, nodes and wall time (s).
+    """
+    import warnings
+
+    from ..schemes import run_scheme
+    runs = {}
+    t0 = time.perf_counter()
+    for s in schemes:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            r = run_scheme(s, params, ue, start=hover_design(params))
+        if not r.report.feasible:
+            raise RuntimeError(f"{s} returned an infeasible design: {r.report.failed()}")
+        runs[s] = r
+    t_bcd = time.perf_counter() - t0
+    res = global_optimum(params, ue, [(f"bcd:{s}", r.design) for s, r in runs.items()],
+                         gap=gap, time_limit=time_limit)
+    return {"K": params.K, "N": params.N, "dt": params.dt, "c3_mode": params.c3_mode,
+            "bcd": {s: r.metrics.msee for s, r in runs.items()}, "lower": res.lower,
+            "upper": res.upper, "gap": res.gap, "closed": res.closed, "source": res.source,
+            "nodes": res.nodes, "bcd_s": t_bcd, "search_s": res.wall_s,
+            "design": res.design.to_dict()}

@@ -44,54 +44,67 @@ def _reach(params: Params, ue: np.ndarray, k: int) -> tuple[float, float]:
     return r_k, min(r_k, params.R2)
 
 
-def segment_best(params: Params, ue: np.ndarray, k: int, w: float, nu, tol: float = 1e-3,
-                 pieces: int = 32, rounds: int = 8) -> tuple[float, float, float]:
-    """Certified ``max_q F_k(q)`` over the permitted disc, by pieces of the BS-user segment.
+def segment_best(params: Params, ue: np.ndarray, w, nu, tol: float = 1e-3, pieces: int = 32,
+                 rounds: int = 8) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Certified ``max_q F_k(q)`` over the permitted disc for every user, by pieces of the
+    BS-user segments.
 
     Parameters
     ----------
     params, ue
         The setting; ``ue`` is ``(K, 2)``, m.
-    k : int
-        The user.
-    w, nu
-        Weight and prices ``(nu_k, nu_u, nu_b)`` of the slot value.
+    w : (K,) array
+        Weight of each user's slot value.
+    nu : (K, 3) array
+        Prices ``(nu_k, nu_u, nu_b)`` of each user's slot.
     tol : float
-        Pieces whose bound exceeds the best value found by more than ``tol``
-        are split (4 ways), up to ``rounds`` times.
+        Pieces whose bound exceeds the best value found for their user by
+        more than ``tol`` are split (4 ways), up to ``rounds`` times.
 
     Returns
     -------
-    upper : float
-        Certified upper bound on the slot value anywhere in the disc.
-    lower : float
-        A value reached (at the returned distance).
-    rho : float, m
-        Distance from the BS of the best point found.
+    upper : (K,) array
+        Certified upper bounds on the slot value anywhere in the disc.
+    lower : (K,) array
+        Values reached (at the returned distances).
+    rho : (K,) array, m
+        Distance from the BS of the best point found for each user.
     """
-    r_k, rho_max = _reach(params, ue, k)
-    edges = np.linspace(0.0, rho_max, pieces + 1)
-    a, b = edges[:-1], edges[1:]
-    best, best_rho = 0.0, 0.0
-    settled = 0.0
+    ue = np.asarray(ue, dtype=float)
+    K = len(ue)
+    w = np.broadcast_to(np.asarray(w, dtype=float), (K,))
+    nu = np.broadcast_to(np.asarray(nu, dtype=float), (K, 3))
+    reach = [_reach(params, ue, k) for k in range(K)]
+    r_k = np.array([r[0] for r in reach])
+    edges = [np.linspace(0.0, r[1], pieces + 1) for r in reach]
+    a = np.concatenate([e[:-1] for e in edges])
+    b = np.concatenate([e[1:] for e in edges])
+    who = np.repeat(np.arange(K), pieces)
+    best, best_rho, settled = np.zeros(K), np.zeros(K), np.zeros(K)
     for rnd in range(rounds + 1):
-        up = slot_value(gain_at(r_k - b, params), gain_at(a, params), w, nu, params,
-                        tol=tol / 4).upper
+        up = slot_value(gain_at(r_k[who] - b, params), gain_at(a, params), w[who], nu[who],
+                        params, tol=tol / 2).upper
         pts = np.concatenate([a, b])
-        low = slot_value(gain_at(r_k - pts, params), gain_at(pts, params), w, nu, params,
-                         tol=tol / 4).lower
-        if low.max() > best:
-            best, best_rho = float(low.max()), float(pts[np.argmax(low)])
-        open_ = up > best + tol
-        settled = max(settled, float(up[~open_].max(initial=0.0)))
-        if not open_.any() or rnd == rounds:
-            settled = max(settled, float(up[open_].max(initial=0.0)))
+        pw = np.concatenate([who, who])
+        # values reached at points of the segments (feasible powers): lower bounds
+        low = estimate_slot_value(gain_at(r_k[pw] - pts, params), gain_at(pts, params), w[pw],
+                                  nu[pw], params)[0]
+        for k in range(K):
+            sel = pw == k
+            i = int(np.argmax(np.where(sel, low, -np.inf)))
+            if sel.any() and low[i] > best[k]:
+                best[k], best_rho[k] = low[i], pts[i]
+        open_ = up > best[who] + tol
+        closed = ~open_ if rnd < rounds else np.ones_like(open_)
+        np.maximum.at(settled, who[closed], up[closed])
+        if rnd == rounds or not open_.any():
             break
-        a, b = a[open_], b[open_]
+        a, b, who = a[open_], b[open_], who[open_]
         cuts = np.linspace(0.0, 1.0, 5)
         a, b = ((a[:, None] + (b - a)[:, None] * cuts[:-1]).ravel(),
                 (a[:, None] + (b - a)[:, None] * cuts[1:]).ravel())
-    return max(settled, best), best, best_rho
+        who = np.repeat(who, 4)
+    return np.maximum(settled, best), best, best_rho
 
 
 def _mbit(rate: float, power: float, params: Params) -> float:
@@ -105,14 +118,14 @@ def crude_bound(params: Params, ue: np.ndarray) -> Bound:
     per-slot secrecy rate of any user anywhere in the disc at any powers
     within the peaks, and ``P_min`` the certified least flight power.
     """
-    best = [segment_best(params, ue, k, 1.0, np.zeros(3)) for k in range(params.K)]
-    s_star = max(b[0] for b in best)
+    user_best = segment_best(params, ue, np.ones(params.K), np.zeros((params.K, 3)))[0]
+    s_star = float(user_best.max())
     share = math.floor(params.N / params.K) / params.N
     p_min = certified_least_power(params)
     rate = s_star * share
     return Bound("crude", "best slot x 1/K, least flight power", _mbit(rate, p_min, params),
                  rate, p_min, None, {"slot_rate": s_star, "share": share,
-                                     "user_best": [b[0] for b in best]})
+                                     "user_best": user_best.tolist()})
 
 
 def best_shares(values, N: int) -> float:
@@ -172,8 +185,8 @@ def budget_bound(params: Params, ue: np.ndarray, prices: Prices | None = None,
     if prices is None:
         prices, _, _ = search_prices(_static_estimate(params, ue), params,
                                      iterations=iterations)
-    tops = [segment_best(params, ue, k, prices.w[k], prices.slot(k))[0] for k in range(params.K)]
-    rate = max(0.0, max(tops)) + prices.budget_value(params)
+    tops = segment_best(params, ue, prices.w, np.array([prices.slot(k) for k in range(params.K)]))[0]
+    rate = max(0.0, float(tops.max())) + prices.budget_value(params)
     p_min = certified_least_power(params)
     return Bound("budgets", "budgets priced, max-min weighted", _mbit(rate, p_min, params),
-                 rate, p_min, prices, {"user_top": tops})
+                 rate, p_min, prices, {"user_top": tops.tolist()})
