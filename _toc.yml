@@ -20,6 +20,7 @@ parts:
       - file: book/algorithms
       - file: book/results
       - file: book/results_local_optima
+      - file: book/how_far_from_optimal
   - caption: Under the hood
     chapters:
       - file: book/under_the_hood

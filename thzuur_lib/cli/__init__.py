@@ -171,6 +171,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     add_reproduce_parser(sub)
     add_stress_parser(sub)
+    add_bound_parser(sub)
     return p
 
 
@@ -271,6 +272,8 @@ def main(argv=None) -> int:
                     rc = cmd_reproduce(args)
                 elif command == "stress":
                     rc = cmd_stress(args)
+                elif command == "bound":
+                    rc = cmd_bound(args)
                 else:
                     rc = _cmd_run(args)
             interrupt.check()    # an interrupt that a library swallowed
@@ -291,3 +294,4 @@ def main(argv=None) -> int:
 
 from .experiments import (add_reproduce_parser, add_stress_parser, cmd_reproduce,  # noqa: E402
                           cmd_stress)
+from .bound import add_bound_parser, cmd_bound  # noqa: E402
