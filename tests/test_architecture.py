@@ -2,7 +2,7 @@
 
 The core is what ``import thzuur_lib`` reaches (model, bounds, blocks,
 algorithms); the run cache's source hash covers exactly it.  Experiments
-(``thzuur_lib/reproduce/``), presentation (``thzuur_lib/presentation/``),
+(``thzuur_lib/reproduce/``), the bounds (``thzuur_lib/optimality/``), presentation (``thzuur_lib/presentation/``),
 the command line (``thzuur_lib/cli/``) and the project tools (``tools/``)
 sit above it.
 """
@@ -20,7 +20,7 @@ from setups import ROOT
 from thzuur_lib.reproduce import cache as RC
 
 PKG = ROOT / "thzuur_lib"
-LAYERS = ("reproduce", "presentation", "cli")  # the subpackages above the core
+LAYERS = ("optimality", "reproduce", "presentation", "cli")  # the subpackages above the core
 #: What the issue names as the core, all of which the hash must cover.
 CORE = ["params", "channel", "geometry", "rates", "bounds", "power", "metrics", "constraints",
         "design", "initial", "solver", "blocks", "bcd", "schemes", "subproblems/__init__",
@@ -54,7 +54,8 @@ def test_the_core_is_what_import_thzuur_lib_reaches():
             "print(' '.join(sorted(m for m in sys.modules if m.startswith('thzuur_lib'))))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     loaded = out.stdout.split()
-    for bad in ("cli", "reproduce", "presentation", "widgets", "browsercheck", "plotting"):
+    for bad in ("cli", "optimality", "reproduce", "presentation", "widgets", "browsercheck",
+                "plotting"):
         assert not [m for m in loaded if bad in m.split(".")], (bad, loaded)
     statically = {("thzuur_lib." + m.replace("/", ".")).removesuffix(".__init__") for m in core}
     assert set(loaded) <= statically | {"thzuur_lib"}, set(loaded) - statically
@@ -75,6 +76,15 @@ def test_experiments_import_no_layer_above_them():
     above = ("thzuur_lib.presentation", "thzuur_lib.cli")
     for path in (PKG / "reproduce").rglob("*.py"):
         bad = sorted(n for n in _imports(path) if n.startswith(above))
+        assert not bad, f"{path.relative_to(PKG)} imports {bad}"
+
+
+def test_the_bounds_use_the_core_only():
+    """optimality/ sits beside reproduce/: it imports no experiment, figure or command line."""
+    above = ("thzuur_lib.reproduce", "thzuur_lib.presentation", "thzuur_lib.cli")
+    for path in (PKG / "optimality").rglob("*.py"):
+        bad = sorted(n for n in _imports(path) if n.startswith(above)
+                     or n.split(".")[0] in ("matplotlib", "ipywidgets", "IPython"))
         assert not bad, f"{path.relative_to(PKG)} imports {bad}"
 
 
