@@ -65,7 +65,7 @@ sphinx:
     # book/_ext/prefetch_runs.py: the page whose runs start early, and the pages
     # during which the background worker waits (they time a run or start processes)
     prefetch_runs_page: book/results
-    prefetch_runs_alone: [book/algorithms, book/explore]
+    prefetch_runs_alone: [book/algorithms, book/complexity, book/explore]
     nb_execution_raise_on_error: true
     nb_execution_show_tb: true
     bibtex_reference_style: author_year

@@ -231,7 +231,9 @@ def test_bound_command_prints_the_bounds_and_the_gap(tmp_path, capsys):
     assert code == 0
     assert "budgets" in out and "msee-seq" in out and "%" in out
     assert (tmp_path / "b.json").exists()
-    assert main(["bound", "--cell", "0", "--no-path", "--schemes", ""]) == 2
+    for cell in ("0", "nan", "1e-4", "1e3"):  # a tiny cell would allocate terabytes
+        assert main(["bound", "--cell", cell, "--no-path", "--schemes", ""]) == 2
+    assert "--cell must be" in capsys.readouterr().err
 
 
 def test_optimality_sits_outside_the_core_and_uses_only_the_core():

@@ -295,6 +295,9 @@ BAD_INPUTS = [
     "THZUUR_MI_JOBS=abc run --scheme msee-mi",
     "THZUUR_CACHE=notes.txt reproduce --mode tiny --out figs",
     "reproduce --mode tiny --out figs --figures ,",
+    "bound --cell 1e-4",
+    "bound --no-path --schemes msee-seq,bogus",
+    "bound --no-path --set T=nan",
 ]
 
 

@@ -36,6 +36,10 @@ def add_bound_parser(subparsers):
     return pb
 
 
+#: Smallest cell side of the path bounds (m): cells x moves grow as 1/h^4.
+MIN_CELL = 0.25
+
+
 def cmd_bound(args) -> int:
     """Print the chain of bounds, each scheme's MSEE and its certified gap; 0 on success."""
     from .. import schemes as _schemes
@@ -51,12 +55,16 @@ def cmd_bound(args) -> int:
     if not args.cell > 0:
         raise ValueError(f"--cell must be a length > 0 m, got {args.cell!r}")
     params = _params_from(args)
+    if not MIN_CELL <= args.cell <= params.R2:
+        raise ValueError(f"--cell must be in [{MIN_CELL}, R2 = {params.R2:g}] m, got {args.cell!r}: "
+                         "the path bounds' work grows as 1/h^4 (16 times the default's at "
+                         f"{MIN_CELL} m)")
     drop = parse_drop(args.seed if args.seed is not None else args.drop)
     ue = check_users(params, user_positions(params, drop=drop))
     names = [s.strip() for s in str(args.schemes).split(",") if s.strip()]
     for n in names:
         if n not in _schemes.SCHEMES:
-            raise ValueError(f"unknown scheme {n!r}; choose among {', '.join(_schemes.scheme_names())}")
+            raise ValueError(f"unknown scheme {n!r}; choose from {', '.join(_schemes.scheme_names())}")
     runs = {}
     for n in names:
         res = _schemes.RunResult.from_json(run_cached(Job(n, params, drop), cache_dir=args.cache))
