@@ -14,23 +14,29 @@ powers, is
 
 :func:`slot_value` computes an upper bound on ``F`` (and a feasible power
 triple that reaches a lower bound) for many slots at once, by a batched
-branch-and-bound over the power box.  Two bounds are used on every box, and
-the smaller kept:
+branch-and-bound over the power box.  Five bounds are computed on every box
+(each valid on the whole box), and the smallest kept:
 
 * the *monotone* bound: ``ln R`` is ``ln N1 + ln(J+1) - ln D1 - ln E1`` with
   ``N1 = (A+1)(U+1)+J``, ``D1 = U+J+A+1``, ``E1 = A+J+1``, each increasing in
   every power, so the box's upper corner bounds the positive terms and its lower
   corner the negative ones;
+* two one-sided bounds: no eavesdropping, ``ln R <= ln(1 + A U / (A + U + 1))``,
+  and little jamming, ``ln R <= ln((U+1)/(U+A+1)) + ln((J+1)(A+1)/(A+J+1))``
+  (``d ln R / dJ <= 1/(J+1) - 1/(A+J+1)`` integrated from ``J = 0``);
 * the *mean-value* bound ``phi(c) + sum_i max(G_i^hi (hi_i - c_i), G_i^lo (lo_i - c_i))``
   with interval bounds ``[G_i^lo, G_i^hi]`` of the gradient over the box, each
   gradient term being monotone in each power; ``c`` is the box's corner in the
-  direction of every gradient component of known sign, its centre otherwise.
-  Its error is of second order in the box's width near an interior maximum.
+  direction of every gradient component of known sign, its centre otherwise;
+* the *second-order* bound (:func:`_taylor_bound`): the exact gradient at the
+  box's centre and a Gershgorin bound on the largest eigenvalue of an interval
+  Hessian over the box.
 
-Both are valid on the whole box, so the maximum over the surviving boxes (and
+All are valid on the whole box, so the maximum over the surviving boxes (and
 over the pruned ones, whose bounds are recorded) is a certified upper bound.
 A relative margin of ``1e-9`` (:data:`SAFETY`) is added for floating-point
-rounding, which is many orders of magnitude smaller.
+rounding, which is many orders of magnitude smaller; the arithmetic itself is
+ordinary floating point, not outward-rounded interval arithmetic.
 """
 from __future__ import annotations
 

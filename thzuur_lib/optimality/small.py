@@ -12,9 +12,10 @@ with ``F`` the certified box value of the priced slot
 prices, and the floors of :func:`~thzuur_lib.optimality.flight.flight_power_floor`
 over the speeds the boxes allow.  Their ratio bounds the node's MSEE.  Nodes
 that violate C12, C13 or C14 for every point of their boxes are dropped.
-Splitting the widest box closes the gap because, for fixed positions and
-schedule, the priced problem's dual has (numerically) no gap: the slots'
-rates behave concavely in the powers.
+The bound is valid at any prices (weak duality); nothing guarantees that
+splitting closes the gap, since ``ln R`` is not concave in the powers and the
+priced problem of a few slots may keep a duality gap.  On the instances of
+``benchmarks/bench_small_instances.py`` it closed to 1 % or less.
 
 Every incumbent is a :class:`~thzuur_lib.design.Design` that passes the
 library's C1-C14 checker, evaluated with the exact formulas; the first ones
