@@ -87,6 +87,8 @@ BAD = {  # page -> (body, the rule it breaks, a phrase of the failure)
                       "lists", "MSEE-Seq"),
     "bad_list2.html": ("<p>- The highest flight power is 180 W. - C9 is slack at 300 W.</p>",
                        "lists", "C9 is slack"),
+    "bad_rawmd.html": ("<p>| drop | MSEE | |---|---| | seed 0 | 49.04 |</p>", "rawmd", "seed 0"),
+    "bad_rawmd2.html": ("<p>| users | C3 |\n|\u2014|\u2014|\n| UE1 | either |</p>", "rawmd", "UE1"),
     "bad_image.html": (figure(caption=None), "captions", "without a caption"),
     "bad_number.html": (figure(number=False), "captions", "without a number"),
     "bad_ref.html": ('<p>As in <span class="xref std std-ref">ch-nowhere</span>.</p>', "refs",

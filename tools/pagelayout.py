@@ -21,6 +21,10 @@ A page of the built book fails a rule when, in headless Chromium at
     a paragraph holds several ``- `` items run together, starting like a list
     (at the paragraph's start, or after a colon or a full stop): a generated
     Markdown list that rendered as one paragraph;
+``rawmd``
+    a paragraph shows Markdown table syntax as text (two cells of a
+    ``|---|---|`` separator row, or their smart-quoted ``|—|—|``): a generated table that was glued through an inline role and
+    rendered as one paragraph instead of a table;
 ``captions``
     an image of the page's content is not inside a ``figure`` with a
     ``figcaption``, or the caption has no number (logos and icons, outside
@@ -56,6 +60,7 @@ RULES = {
     "glue": "visible glue( line in a code cell",
     "wide": "display equation or table wider than its column, no scroll container",
     "lists": "collapsed list (several '- ' items in one paragraph)",
+    "rawmd": "raw Markdown table shown as text",
     "captions": "image without a numbered caption",
     "refs": "unresolved reference",
 }
@@ -67,7 +72,7 @@ LAYOUT_JS = r"""
   const visible = el => (el.checkVisibility ? el.checkVisibility({checkVisibilityCSS: true})
                                             : el.getClientRects().length > 0);
   const snippet = (s, n = 100) => s.replace(/\s+/g, ' ').trim().slice(0, n);
-  const out = {cells: [], wide: [], scrolled: [], lists: [], images: [], widget_images: 0,
+  const out = {cells: [], wide: [], scrolled: [], lists: [], rawmd: [], images: [], widget_images: 0,
                figures: 0, captioned: 0, algorithms: 0, refs: []};
 
   // code cells: myst-nb's div.cell_input; folded (hide-input) ones are not visible
@@ -135,6 +140,10 @@ LAYOUT_JS = r"""
     const items = (t.match(/(?:^|\s)- (?=\S)/g) || []).length;
     const listy = /^- \S/.test(t) || /[:.;!?]\s+- \S/.test(t);
     if (items >= 2 && listy) out.lists.push(snippet(t, 120));
+    // a Markdown table that rendered as text: two cells of its separator row, |---|---|
+    // (Sphinx's smart quotes turn "---" into an em dash, "--" into an en dash)
+    if (/\|\s*:?(?:-{3,}|[\u2013\u2014]-*):?\s*\|\s*:?(?:-{3,}|[\u2013\u2014]-*):?\s*\|/.test(t))
+      out.rawmd.push(snippet(t, 120));
   }
 
   // images: content images need a figure with a numbered caption
@@ -187,6 +196,7 @@ class Layout:
     glue: list = field(default_factory=list)
     wide: list = field(default_factory=list)
     lists: list = field(default_factory=list)
+    rawmd: list = field(default_factory=list)
     captions: list = field(default_factory=list)
     refs: list = field(default_factory=list)
     code_lines: int = 0
@@ -235,6 +245,7 @@ def layout_from(res: dict, max_lines: int = MAX_CODE_LINES, strict_math: bool = 
                      f"scrolls; split it): {w['text']!r}" for w in scrolled
                      if w["what"] == "display equation"]
     lay.lists = [f"paragraph with several '- ' items: {t!r}" for t in res.get("lists", [])]
+    lay.rawmd = [f"paragraph with a Markdown table as text: {t!r}" for t in res.get("rawmd", [])]
     imgs = res.get("images", [])
     lay.images = len(imgs)
     lay.widget_images = int(res.get("widget_images", 0))
