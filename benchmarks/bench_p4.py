@@ -15,13 +15,7 @@ import warnings
 
 from thzuur_lib import Params, evaluate, initial_design, paper_drop
 from thzuur_lib.subproblems.p4_trajectory import solve_p4
-
-
-def _memory_gb() -> float:
-    try:
-        return os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES") / 1e9
-    except (ValueError, OSError, AttributeError):
-        return float("nan")
+from _machine import memory_gb  # benchmarks/_machine.py: the script folder is on sys.path
 
 
 def main() -> None:
@@ -45,7 +39,7 @@ def main() -> None:
     print(f"  MSEE before        {before:8.3f} Mbit/J")
     print(f"  MSEE after         {after:8.3f} Mbit/J  (model value {prop.model_value:.3f} Mbit/J)")
     print(f"  machine: {platform.platform()}, {platform.processor() or platform.machine()}, "
-          f"nproc = {os.cpu_count()}, memory = {_memory_gb():.1f} GB, "
+          f"nproc = {os.cpu_count()}, memory = {memory_gb():.1f} GB, "
           f"python {platform.python_version()}")
     print(f"  date: {datetime.datetime.now().isoformat(timespec='seconds')}")
 

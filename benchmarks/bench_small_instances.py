@@ -22,6 +22,7 @@ import platform
 import time
 
 from thzuur_lib.optimality import small_instance, solve_small_instance
+from _machine import memory_gb  # benchmarks/_machine.py: the script folder is on sys.path
 
 #: (K, N, drop, c3_mode): "paper" is UE1 (K = 1) or UE1 and UE5 (K = 2) of the paper's drop.
 INSTANCES = [
@@ -32,13 +33,6 @@ INSTANCES = [
     (2, 4, "paper", "per-user"), (2, 4, "paper", "sum"),
     (2, 4, 11, "per-user"), (2, 4, 11, "sum"),
 ]
-
-
-def _memory_gb() -> float:
-    try:
-        return os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES") / 1e9
-    except (ValueError, OSError, AttributeError):
-        return float("nan")
 
 
 def main() -> None:
@@ -79,7 +73,7 @@ def main() -> None:
               f"| {100 * (1 - seq / r['lower']):.2f} | {100 * (1 - mi / r['lower']):.2f} "
               f"| {r['nodes']} | {r['bcd_s'] + r['search_s']:.0f} |")
     print()
-    print(f"total {wall:.0f} s; {platform.node()}, {os.cpu_count()} cores, {_memory_gb():.1f} GB, "
+    print(f"total {wall:.0f} s; {platform.node()}, {os.cpu_count()} cores, {memory_gb():.1f} GB, "
           f"{platform.system()} {platform.machine()}, Python {platform.python_version()}, "
           f"{datetime.datetime.now().isoformat(timespec='minutes')}")
     if args.json:

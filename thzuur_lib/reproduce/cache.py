@@ -210,26 +210,14 @@ def write_atomic(path, text: str, sync: bool = True) -> None:
 
 
 def _write_entry(path: Path, data: dict) -> None:
-    """Write one cache file atomically: a unique temporary file in the same
-    folder, flushed to disk, then ``os.replace`` over ``path``.  A reader sees
-    either no file or a whole one, never a half-written one, whether the
-    writer is killed (SIGINT, SIGKILL) or two writers race on one key."""
+    """Write one cache file, with its checksum, atomically (:func:`write_atomic`):
+    a reader sees either no file or a whole one, never a half-written one,
+    whether the writer is killed (SIGINT, SIGKILL) or two writers race on one
+    key."""
     path.parent.mkdir(parents=True, exist_ok=True)
     payload = dict(data)
     payload[_CHECKSUM] = _digest(data)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w") as fh:
-            fh.write(json.dumps(payload))
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        raise
+    write_atomic(path, json.dumps(payload))
 
 
 def _read_entry(path: Path, key: str) -> dict | None:
