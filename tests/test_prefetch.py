@@ -170,11 +170,11 @@ def test_book_build_runs_ahead_and_the_page_reads_the_report(tmp_path, monkeypat
     book = tmp_path / "book"
     (book / "book").mkdir(parents=True)
     config = book_config()
-    for a, b in (("prefetch_runs_page: book/results", "prefetch_runs_page: book/c_results"),
-                 ("prefetch_runs_alone: [book/algorithms, book/explore]",
-                  "prefetch_runs_alone: [book/b_alone]")):
-        assert config.count(a) == 1
-        config = config.replace(a, b)
+    # the book's own page names, whatever they are, replaced by the tiny book's
+    for key, value in (("prefetch_runs_page", "book/c_results"),
+                       ("prefetch_runs_alone", "[book/b_alone]")):
+        config, n = re.subn(rf"^(\s*{key}:) .*$", rf"\g<1> {value}", config, flags=re.M)
+        assert n == 1, key
     write_book(book, {"book/a_start": SLEEP_PAGE.format(title="Start", sleep=3),
                       "book/b_alone": SLEEP_PAGE.format(title="Alone", sleep=1),
                       "book/c_results": RESULTS_PAGE}, config=config)

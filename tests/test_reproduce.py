@@ -44,6 +44,10 @@ def calls(monkeypatch):
     log = []
     for n in R.ALL_SCHEMES:
         monkeypatch.setitem(S.SCHEMES, n, _fake(n, log))
+    # the fakes report a made-up MSEE that their design does not give; the cache
+    # rightly refuses such an entry (tests/test_faults.py shows it), so here, where
+    # only the cache's bookkeeping is under test, its design check is switched off
+    monkeypatch.setattr(RC, "_figures_mismatch", lambda data: None)
     return log
 
 
