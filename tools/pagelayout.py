@@ -23,8 +23,9 @@ A page of the built book fails a rule when, in headless Chromium at
     Markdown list that rendered as one paragraph;
 ``rawmd``
     a paragraph shows Markdown table syntax as text (two cells of a
-    ``|---|---|`` separator row, or their smart-quoted ``|—|—|``): a generated table that was glued through an inline role and
-    rendered as one paragraph instead of a table;
+    ``|---|---|`` separator row, or their smart-quoted ``|—|—|``): a
+    generated table glued through an inline role, rendered as one paragraph
+    instead of a table;
 ``captions``
     an image of the page's content is not inside a ``figure`` with a
     ``figcaption``, or the caption has no number (logos and icons, outside

@@ -437,7 +437,8 @@ def small_instance(K: int, N: int, drop="paper", c3_mode: str = "per-user",
     """A small setting: Table 1 with ``K`` users, ``N`` slots of ``dt`` s, and its users.
 
     ``drop="paper"`` takes the paper's UE1 (``K = 1``) or UE1 and UE5
-    (``K = 2``) of the five-user drop; an integer is the seed of :func:`thzuur_lib.geometry.random_drop`.
+    (``K = 2``) of the five-user drop; an integer is the seed of
+    :func:`thzuur_lib.geometry.random_drop`.
     """
     from ..geometry import paper_drop, random_drop
     if K not in (1, 2):
