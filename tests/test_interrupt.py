@@ -58,14 +58,15 @@ def _interrupt_after(args, delay, env=None, cpu=False):
 # ------------------------------------------------------------ real runs
 @pytest.mark.integration  # a paper-size MSEE-MI run, twice
 @pytest.mark.skipif(not Path("/proc/self/stat").exists(), reason="reads the CPU time in /proc")
-@pytest.mark.parametrize("cpu_s", [5.0, 8.0])
+@pytest.mark.parametrize("cpu_s", [4.0, 6.0])
 def test_msee_mi_interrupted_mid_solve_exits_130_with_one_line(cpu_s):
     """MSEE-MI's blocks run in two threads, most of the time inside Clarabel.
 
     With joblib's daemon threads an interrupt here aborted the interpreter
     (``FATAL: exception not rethrown``, exit 134) in 15 of 16 trials.  The
     interrupt comes after ``cpu_s`` seconds of the run's CPU time, inside its
-    rounds (the imports and the start take about 2 s of it).
+    rounds (the imports and the start take about 2 s of it; the whole run 9 to
+    13 s, so at 8 s a quiet machine had already finished it).
     """
     rc, err, wall = _interrupt_after(["-m", "thzuur_lib", "run", "--scheme", "msee-mi",
                                       "--no-progress"], cpu_s, env={"THZUUR_MI_JOBS": "2"},
@@ -73,6 +74,33 @@ def test_msee_mi_interrupted_mid_solve_exits_130_with_one_line(cpu_s):
     assert rc == 130, err
     assert err.splitlines() == ONE_LINE, err
     assert wall < 20, wall
+
+
+@pytest.mark.integration  # 20 starts of the command
+def test_an_interrupt_while_a_finished_command_exits_never_kills_it():
+    """Ctrl-C just after the command printed its result, while Python shuts down.
+
+    Late in the teardown CPython resets SIGINT to the system's default, so such an
+    interrupt ended the command by the signal (-2) without a word, 39 times in 60.
+    Now the command either keeps its status (0: it had finished) or, while Python
+    code still runs, says it was interrupted (130, one line).
+    """
+    import random
+    import select
+    rng = random.Random(0)
+    full = subprocess.run([sys.executable, "-m", "thzuur_lib", "params"], cwd=ROOT,
+                          capture_output=True, text=True, check=True).stdout
+    for _ in range(20):
+        p = _start(["-m", "thzuur_lib", "params"])
+        select.select([p.stdout], [], [], 60)  # the result is being written
+        time.sleep(rng.uniform(0.0, 0.08))
+        if p.poll() is None:
+            p.send_signal(signal.SIGINT)
+        out, err = p.communicate(timeout=60)
+        assert p.returncode in (0, 130), (p.returncode, err)
+        assert err.splitlines() == ([] if p.returncode == 0 else ONE_LINE), err
+        if p.returncode == 0:
+            assert out == full  # finished: the whole table, and its status kept
 
 
 @pytest.mark.parametrize("delay", [0.4, 1.0])

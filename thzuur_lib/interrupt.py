@@ -25,12 +25,20 @@ does:
   :func:`exit_on_sigint_while_starting` (installed by the package's
   ``__init__`` for that command only) ends the process there with one line
   and status 130, since nothing has been computed yet.
+* **The interpreter's end.**  Once the command has returned, Python runs its
+  exit callbacks and then tears itself down; late in that teardown no Python
+  handler can run and CPython resets SIGINT to the system's default, so a
+  Ctrl-C there ended a finished command by the signal (status -2, not a
+  word on stderr; 39 of 60 interrupts sent just after ``params`` printed).
+  The same function registers the process's last exit callback, which
+  ignores SIGINT from then on: a command that has finished keeps its status.
 
 The record is cleared when :func:`recording_sigint` exits, so a library user
 who presses Ctrl-C in a notebook is not interrupted again at the next solve.
 """
 from __future__ import annotations
 
+import atexit
 import contextlib
 import os
 import signal
@@ -157,7 +165,10 @@ def exit_on_sigint_while_starting(prog: str = "python -m thzuur_lib") -> None:
     """Until the command line takes over, SIGINT ends the process: one line, status 130.
 
     Used only while the command's modules are imported: nothing has been
-    computed, so nothing is lost.  Ignored SIGINT stays ignored.
+    computed, so nothing is lost.  Ignored SIGINT stays ignored.  Also
+    registers the last exit callback, which ignores SIGINT once the command
+    has finished, so that the interpreter's teardown cannot end it by the
+    signal.
     """
     if not _in_main_thread() or signal.getsignal(signal.SIGINT) is signal.SIG_IGN:
         return
@@ -167,6 +178,10 @@ def exit_on_sigint_while_starting(prog: str = "python -m thzuur_lib") -> None:
         os._exit(130)
 
     signal.signal(signal.SIGINT, handler)
+    # registered before any other library's, so it runs last: after it only the
+    # interpreter's teardown is left, where a Ctrl-C would end the finished command by
+    # SIGINT without a word (see the module's docstring)
+    atexit.register(signal.signal, signal.SIGINT, signal.SIG_IGN)
 
 
 def _run_task(stop: threading.Event, fn, args):
